@@ -1,0 +1,53 @@
+"""mapwidget: evaluate and visualise maps between 3D shapes.
+
+Implements Ovsjanikov, Ben-Chen, Chazal & Guibas 2013, "Analysis and
+Visualization of Maps Between Shapes". A map ``T: M → N`` is an integer array
+``t`` with one target vertex index per source vertex; its functional map
+``C = Φ_Mᵀ F_M Φ_N[t, :]`` pulls functions back from N to M. The singular
+vectors of C are the distortion indicators.
+
+The engine (this package, minus :mod:`mapwidget.viz`) needs only numpy, scipy
+and trimesh. The widget layer is imported lazily: ``mapwidget.MapInspector``.
+"""
+
+from .analysis import CollectionAnalysis, Indicators, MapAnalysis, analyze_collection, analyze_map
+from .fmap import functional_map, pullback
+from .io import load_map, load_shape, load_vts, map_from_vts, save_map
+from .measures import hks, vertex_measure
+from .metrics import (
+    area_distortion,
+    coverage,
+    detection_auc,
+    geodesic_error,
+    orthogonality_error,
+    reconstruction_error,
+    smoothed_area_distortion,
+)
+from .shape import MapWarning, MeshWarning, Shape, as_shape, check_map
+from .spectrum import LaplaceBasis, laplace_basis
+
+__version__ = "0.1.0"
+
+_VIZ = {"MapInspector", "CollectionInspector", "plot_analysis"}
+
+
+def __getattr__(name):
+    # The widget layer needs ipywidgets, pythreejs and matplotlib; importing it
+    # only on first use keeps the engine importable without them.
+    if name in _VIZ:
+        from . import viz
+
+        return getattr(viz, name)
+    raise AttributeError(f"module 'mapwidget' has no attribute {name!r}")
+
+
+__all__ = [
+    "Shape", "as_shape", "check_map", "MeshWarning", "MapWarning",
+    "load_shape", "load_map", "save_map", "load_vts", "map_from_vts",
+    "laplace_basis", "LaplaceBasis", "vertex_measure", "hks",
+    "functional_map", "pullback",
+    "analyze_map", "MapAnalysis", "Indicators", "analyze_collection", "CollectionAnalysis",
+    "area_distortion", "smoothed_area_distortion", "orthogonality_error", "coverage",
+    "geodesic_error", "reconstruction_error", "detection_auc",
+    "MapInspector", "CollectionInspector", "plot_analysis",
+]

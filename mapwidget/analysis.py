@@ -1,0 +1,427 @@
+"""The SVD analysis of a map (paper §4, Algorithm 1) and of map collections (§5.1).
+
+See :mod:`mapwidget.fmap` for the convention: ``T: M → N`` pulls functions
+back from the target N to the source M, and ``C`` has shape ``(k_source, k)``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+import numpy as np
+
+from .fmap import functional_map, pullback, spectral_to_pointwise
+from .shape import Shape, as_shape, check_map
+from .spectrum import LaplaceBasis, laplace_basis, sign_flips
+
+__all__ = [
+    "MapAnalysis",
+    "Indicators",
+    "analyze_map",
+    "analyze_collection",
+    "CollectionAnalysis",
+    "default_k_source",
+    "compute_bases",
+]
+
+_FORMAT = "mapwidget.MapAnalysis/1"
+
+
+def default_k_source(k, n_vertices):
+    """``max(10 k, 100)``, capped by what a mesh with ``n_vertices`` allows."""
+    return int(min(max(10 * k, 100), n_vertices - 1))
+
+
+@dataclass(frozen=True)
+class Indicators:
+    """Distortion indicators: matching functions on both shapes.
+
+    Attributes
+    ----------
+    indices : (r,) int ndarray
+        Positions in the descending list of singular values.
+    singular_values : (r,) ndarray
+    target_functions : (n_target, r) ndarray
+        ``w = Φ_N V_i`` on N.
+    source_functions : (n_source, r) ndarray
+        ``w ∘ T`` on M: at corresponding points the same value as on N.
+    """
+
+    indices: np.ndarray
+    singular_values: np.ndarray
+    target_functions: np.ndarray
+    source_functions: np.ndarray
+
+
+def _split_measure(measure):
+    if isinstance(measure, tuple):
+        if len(measure) != 2:
+            raise ValueError(f"a measure tuple must be (source_measure, target_measure), got {len(measure)} items")
+        return measure
+    return measure, measure
+
+
+def _measure_label(measure):
+    return measure if isinstance(measure, str) else "custom"
+
+
+def compute_bases(source, target, k, k_source, measure="area", **basis_kwargs):
+    """The source basis (k_source functions) and target basis (k functions).
+
+    When source and target are the same mesh under the same measure, one solve
+    serves both.
+    """
+    ms, mt = _split_measure(measure)
+    same = (
+        source.fingerprint == target.fingerprint
+        and isinstance(ms, str)
+        and isinstance(mt, str)
+        and ms == mt
+    )
+    if same:
+        big = laplace_basis(source, max(k, k_source), measure=ms, **basis_kwargs)
+        return big.truncate(k_source), big.truncate(k)
+    return (
+        laplace_basis(source, k_source, measure=ms, **basis_kwargs),
+        laplace_basis(target, k, measure=mt, **basis_kwargs),
+    )
+
+
+class MapAnalysis:
+    """Functional map of ``T: M → N`` and its singular value decomposition.
+
+    Usually made by :func:`analyze_map`. ``C = U diag(s) Vᵀ``; the right singular
+    vectors give functions on the target N, ordered by descending singular
+    value: the first ones mark where N receives too much measure (stretch), the
+    last ones where it receives too little or none (shrink).
+
+    Attributes
+    ----------
+    source, target : Shape
+    map : (n_source,) int ndarray
+    k : int
+        The scale: number of basis functions on the target.
+    k_source : int
+    source_basis : LaplaceBasis
+        ``k_source`` functions on M.
+    target_basis : LaplaceBasis
+        At least ``k`` functions on N (:meth:`at_scale` can use all of them).
+    C : (k_source, k) ndarray
+    singular_values : (k,) ndarray, descending
+    U : (k_source, k) ndarray, left singular vectors
+    V : (k, k) ndarray, right singular vectors (columns)
+    target_functions : (n_target, k) ndarray
+        Column i is ``w_i = Φ_N V_i``.
+    source_functions : (n_source, k) ndarray
+        Column i is the exact pull-back ``w_i ∘ T``.
+    measure : tuple of str
+        Labels of the source and target measures.
+    """
+
+    def __init__(self, source, target, t, source_basis, target_basis, k=None, measure=("area", "area"), _svd=None, _C_full=None):
+        self.source = as_shape(source, "source")
+        self.target = as_shape(target, "target")
+        self.map = check_map(t, self.source.n_vertices, self.target.n_vertices, warn_coverage=False)
+        if source_basis.n_vertices != self.source.n_vertices or target_basis.n_vertices != self.target.n_vertices:
+            raise ValueError("the bases do not belong to the given shapes (vertex counts differ)")
+        self.source_basis = source_basis
+        self.target_basis = target_basis
+        self.k = int(target_basis.k if k is None else k)
+        self.k_source = source_basis.k
+        if not 1 <= self.k <= target_basis.k:
+            raise ValueError(f"k={self.k} but the target basis has {target_basis.k} functions")
+        if self.k > self.k_source:
+            raise ValueError(
+                f"k={self.k} exceeds k_source={self.k_source}: the source basis must be at "
+                "least as large as the scale, or the small singular values only measure "
+                "the truncation; raise k_source"
+            )
+        self.measure = tuple(measure)
+        self._C_full = functional_map(source_basis, target_basis, self.map) if _C_full is None else _C_full
+        self.C = self._C_full[:, : self.k]
+        if _svd is None:
+            U, s, Vt = np.linalg.svd(self.C, full_matrices=False)
+            V = Vt.T
+            # Deterministic signs: each target function's largest-magnitude value positive.
+            signs = sign_flips(target_basis.eigenvectors[:, : self.k] @ V)
+            _svd = (U * signs, s, V * signs)
+        self.U, self.singular_values, self.V = _svd
+
+    # -- functions -----------------------------------------------------------
+    @property
+    def target_functions(self):
+        return self.target_basis.eigenvectors[:, : self.k] @ self.V
+
+    @property
+    def source_functions(self):
+        return pullback(self.target_functions, self.map)
+
+    @property
+    def projected_source_functions(self):
+        """(n_source, k) ndarray: ``Φ_M U_i``, the smooth counterpart on M (paper §4.2)."""
+        return self.source_basis.eigenvectors @ self.U
+
+    def _indicators(self, idx):
+        idx = np.asarray(idx, dtype=np.int64)
+        w = self.target_basis.eigenvectors[:, : self.k] @ self.V[:, idx]
+        return Indicators(idx, self.singular_values[idx], w, pullback(w, self.map))
+
+    def _check_r(self, r):
+        if not 1 <= int(r) <= self.k:
+            raise ValueError(f"r must be between 1 and k={self.k}, got {r}")
+        return int(r)
+
+    def stretch(self, r=1):
+        """The r most stretching pairs ``(w_h, s_h)``: largest singular values first."""
+        return self._indicators(np.arange(self._check_r(r)))
+
+    def shrink(self, r=1):
+        """The r most shrinking pairs ``(w_l, s_l)``: smallest singular value first."""
+        r = self._check_r(r)
+        return self._indicators(np.arange(self.k - 1, self.k - 1 - r, -1))
+
+    # -- scale -----------------------------------------------------------------
+    def at_scale(self, k):
+        """The analysis at another scale ``k <= target_basis.k``: only the SVD is redone."""
+        k = int(k)
+        if not 1 <= k <= self.target_basis.k:
+            raise ValueError(f"k must be between 1 and {self.target_basis.k} (the target basis size), got {k}")
+        return MapAnalysis(self.source, self.target, self.map, self.source_basis, self.target_basis, k=k, measure=self.measure, _C_full=self._C_full)
+
+    # -- map summary (paper §4.5) ----------------------------------------------
+    def reconstruct_map(self, r=None):
+        """Point-to-point map rebuilt from the rank-r summary of C.
+
+        For every function ``a`` on N, ``Φ_N[T(x)] a ≈ Φ_M[x] C a``; restricted to
+        the top r right singular vectors this reads ``Φ_N[T(x)] V_r ≈ Φ_M[x] U_r S_r``.
+        Each source vertex goes to the target vertex with the nearest embedding.
+
+        Parameters
+        ----------
+        r : int, optional
+            Rank of the summary; default k (the plain functional-map conversion).
+
+        Returns
+        -------
+        (n_source,) int ndarray
+        """
+        r = self.k if r is None else self._check_r(r)
+        target_emb = self.target_basis.eigenvectors[:, : self.k] @ self.V[:, :r]
+        source_emb = self.source_basis.eigenvectors @ (self.U[:, :r] * self.singular_values[:r])
+        return spectral_to_pointwise(source_emb, target_emb)
+
+    # -- classic measures ------------------------------------------------------
+    def area_distortion(self):
+        """Naive per-vertex ratio ``μ_M(x) / μ_N(T(x))`` (paper Fig. 2c), ``(n_source,)``."""
+        from .metrics import area_distortion
+
+        return area_distortion(self.source_basis.mass, self.target_basis.mass, self.map)
+
+    def orthogonality_error(self):
+        """``‖CᵀC − I‖_F``: zero exactly when the map is measure preserving at this scale."""
+        from .metrics import orthogonality_error
+
+        return orthogonality_error(self.C)
+
+    def __repr__(self):
+        s = self.singular_values
+        name = lambda sh: sh.name or f"{sh.n_vertices} vertices"
+        return (
+            f"MapAnalysis({name(self.source)} -> {name(self.target)}, k={self.k}, "
+            f"k_source={self.k_source}, s in [{s[-1]:.3g}, {s[0]:.3g}])"
+        )
+
+    # -- persistence -----------------------------------------------------------
+    def save(self, path):
+        """Write everything to a ``.npz`` file; :meth:`load` restores it exactly."""
+        meta = {
+            "format": _FORMAT,
+            "k": self.k,
+            "measure": list(self.measure),
+            "source_name": self.source.name,
+            "target_name": self.target.name,
+            "source_solver": self.source_basis.solver,
+            "target_solver": self.target_basis.solver,
+        }
+        np.savez(
+            path,
+            meta=np.array(json.dumps(meta)),
+            source_vertices=self.source.vertices,
+            source_faces=self.source.faces,
+            target_vertices=self.target.vertices,
+            target_faces=self.target.faces,
+            map=self.map,
+            source_eigenvalues=self.source_basis.eigenvalues,
+            source_eigenvectors=self.source_basis.eigenvectors,
+            source_mass=self.source_basis.mass,
+            target_eigenvalues=self.target_basis.eigenvalues,
+            target_eigenvectors=self.target_basis.eigenvectors,
+            target_mass=self.target_basis.mass,
+            C_full=self._C_full,
+            U=self.U,
+            singular_values=self.singular_values,
+            V=self.V,
+        )
+
+    @classmethod
+    def load(cls, path):
+        """Read an analysis written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as d:
+            if "meta" not in d.files:
+                raise ValueError(f"{path} is not a saved MapAnalysis (no 'meta' entry)")
+            meta = json.loads(str(d["meta"]))
+            if meta.get("format") != _FORMAT:
+                raise ValueError(f"{path} has format {meta.get('format')!r}, expected {_FORMAT!r}")
+            a = {name: d[name] for name in d.files}
+        source = Shape(a["source_vertices"], a["source_faces"], name=meta["source_name"])
+        target = Shape(a["target_vertices"], a["target_faces"], name=meta["target_name"])
+        sb = LaplaceBasis(a["source_eigenvalues"], a["source_eigenvectors"], a["source_mass"], meta["source_solver"])
+        tb = LaplaceBasis(a["target_eigenvalues"], a["target_eigenvectors"], a["target_mass"], meta["target_solver"])
+        return cls(source, target, a["map"], sb, tb, k=meta["k"], measure=tuple(meta["measure"]), _svd=(a["U"], a["singular_values"], a["V"]), _C_full=a["C_full"])
+
+
+def analyze_map(source, target, t, k=30, k_source=None, measure="area", normalize=True, solver="auto", cache=True, progress=None, hks_time=None):
+    """Analyse a point-to-point map ``T: M → N`` (paper Algorithm 1).
+
+    Parameters
+    ----------
+    source, target : Shape, trimesh.Trimesh, (vertices, faces) or path
+        M and N.
+    t : (n_source,) array_like of int
+        ``t[x]`` is the vertex of N that vertex x of M maps to.
+    k : int
+        The scale: basis size on N (default 30). Small k gives global regions,
+        large k localised ones.
+    k_source : int, optional
+        Basis size on M, default ``max(10 k, 100)`` capped by the mesh size.
+    measure : str, array or tuple
+        ``"area"`` (default), ``"hks"``, ``"barycentric"`` or a positive
+        per-vertex array; a tuple ``(source_measure, target_measure)`` gives
+        different measures on the two shapes.
+    normalize : bool
+        Scale each measure to total mass 1 (default).
+    solver : {"auto", "dense", "eigsh"}
+    cache : bool
+        Use the on-disk basis cache.
+    progress : bool, optional
+        Show progress bars; default from ``MAPWIDGET_PROGRESS``.
+
+    Returns
+    -------
+    MapAnalysis
+    """
+    source = as_shape(source, "source")
+    target = as_shape(target, "target")
+    t = check_map(t, source.n_vertices, target.n_vertices)
+    k = int(k)
+    if k < 1:
+        raise ValueError(f"k must be a positive integer, got {k}")
+    if k >= target.n_vertices:
+        raise ValueError(f"k={k} but the target has only {target.n_vertices} vertices; use k <= {target.n_vertices - 1}")
+    if k_source is None:
+        k_source = max(k, default_k_source(k, source.n_vertices))
+    k_source = int(k_source)
+    sb, tb = compute_bases(source, target, k, k_source, measure, normalize=normalize, solver=solver, cache=cache, progress=progress, hks_time=hks_time)
+    ms, mt = _split_measure(measure)
+    return MapAnalysis(source, target, t, sb, tb, k=k, measure=(_measure_label(ms), _measure_label(mt)))
+
+
+class CollectionAnalysis:
+    """Joint analysis of maps ``T_i: S_i → S_0`` from many sources into one target.
+
+    The functional maps are stacked into one ``(Σ k_source_i, k)`` matrix,
+    scaled by ``1/√n_maps`` so that a collection of measure-preserving maps has
+    singular values 1. Its right singular vectors are the target functions that
+    the whole collection distorts most (paper §5.1).
+
+    Attributes
+    ----------
+    target : Shape
+    sources : list of Shape
+    maps : list of (n_source_i,) int ndarray
+    singular_values : (k,) ndarray, descending
+    V : (k, k) ndarray
+    target_functions : (n_target, k) ndarray
+    block_norms : (n_maps, k) ndarray
+        ``‖C_i V_j‖``: how strongly map i distorts function j (1 = preserved).
+    ranking : (k, n_maps) int ndarray
+        For each function, the maps ordered from most to least distorting.
+    """
+
+    def __init__(self, analyses):
+        if not analyses:
+            raise ValueError("a collection needs at least one map")
+        self.analyses = list(analyses)
+        first = self.analyses[0]
+        self.target = first.target
+        self.k = first.k
+        self.target_basis = first.target_basis
+        self.sources = [a.source for a in self.analyses]
+        self.maps = [a.map for a in self.analyses]
+        stacked = np.vstack([a.C for a in self.analyses]) / np.sqrt(len(self.analyses))
+        _, s, Vt = np.linalg.svd(stacked, full_matrices=False)
+        V = Vt.T
+        self.V = V * sign_flips(self.target_basis.eigenvectors[:, : self.k] @ V)
+        self.singular_values = s
+        self.block_norms = np.array([np.linalg.norm(a.C @ self.V, axis=0) for a in self.analyses])
+        distortion = np.abs(np.log(np.maximum(self.block_norms, 1e-300)))
+        self.ranking = np.argsort(-distortion.T, axis=1, kind="stable")
+
+    @property
+    def n_maps(self):
+        return len(self.analyses)
+
+    @property
+    def target_functions(self):
+        return self.target_basis.eigenvectors[:, : self.k] @ self.V
+
+    def source_functions(self, i):
+        """(n_source_i, k) ndarray: the joint functions pulled back to source i."""
+        return pullback(self.target_functions, self.maps[i])
+
+    def most_distorting(self, j=0):
+        """Index of the map that distorts joint function j the most."""
+        return int(self.ranking[j, 0])
+
+    def __repr__(self):
+        s = self.singular_values
+        return f"CollectionAnalysis({self.n_maps} maps -> {self.target.name or 'target'}, k={self.k}, s in [{s[-1]:.3g}, {s[0]:.3g}])"
+
+
+def analyze_collection(sources, target, maps, k=30, k_source=None, measure="area", normalize=True, solver="auto", cache=True, progress=None, n_jobs=None):
+    """Analyse a collection of maps ``T_i: S_i → target`` jointly (paper §5.1).
+
+    Parameters
+    ----------
+    sources : sequence of Shape-like
+    target : Shape-like
+    maps : sequence of (n_source_i,) int arrays
+    k, k_source, measure, normalize, solver, cache, progress
+        As in :func:`analyze_map`; one target basis serves every map.
+    n_jobs : int, optional
+        Source bases are computed in parallel with joblib; ``None`` is one job
+        unless a ``joblib.parallel_config`` says otherwise (e.g. a Dask backend).
+
+    Returns
+    -------
+    CollectionAnalysis
+    """
+    sources = [as_shape(s, f"source {i}") for i, s in enumerate(sources)]
+    target = as_shape(target, "target")
+    maps = list(maps)
+    if len(maps) != len(sources):
+        raise ValueError(f"{len(sources)} sources but {len(maps)} maps; give one map per source")
+    if not sources:
+        raise ValueError("a collection needs at least one (source, map) pair")
+    maps = [check_map(t, s.n_vertices, target.n_vertices, name=f"map {i}") for i, (s, t) in enumerate(zip(sources, maps))]
+    ms, mt = _split_measure(measure)
+    opts = dict(normalize=normalize, solver=solver, cache=cache, progress=progress)
+    tb = laplace_basis(target, k, measure=mt, **opts)
+    ks = [max(k, default_k_source(k, s.n_vertices)) if k_source is None else int(k_source) for s in sources]
+
+    from joblib import Parallel, delayed
+
+    bases = Parallel(n_jobs=n_jobs)(delayed(laplace_basis)(s, kk, measure=ms, **opts) for s, kk in zip(sources, ks))
+    analyses = [MapAnalysis(s, target, t, b, tb, k=k, measure=(_measure_label(ms), _measure_label(mt))) for s, t, b in zip(sources, maps, bases)]
+    return CollectionAnalysis(analyses)

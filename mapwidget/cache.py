@@ -1,0 +1,132 @@
+"""On-disk cache of eigenbases.
+
+Entries are ``.npz`` files named by a key that hashes everything the result
+depends on. Each file carries a SHA-256 checksum of its arrays; an entry that
+fails to load or to match is removed and recomputed with a warning, never
+trusted. Writes go to a temporary file in the same folder and are renamed into
+place, so two processes writing one entry cannot leave a torn file.
+
+The folder is ``$MAPWIDGET_CACHE`` if set, else ``$XDG_CACHE_HOME/mapwidget``
+(``~/.cache/mapwidget``). ``MAPWIDGET_CACHE=off`` disables the cache.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import tempfile
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["cache_dir", "make_key", "load", "store", "CacheWarning", "clear"]
+
+_OFF = {"off", "0", "false", "no", "none", ""}
+
+
+class CacheWarning(UserWarning):
+    """A cache entry was unreadable or corrupt and has been recomputed."""
+
+
+def cache_dir():
+    """The cache folder as a Path, or None when caching is switched off."""
+    value = os.environ.get("MAPWIDGET_CACHE")
+    if value is not None:
+        if value.strip().lower() in _OFF:
+            return None
+        return Path(value).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "mapwidget"
+
+
+def make_key(*parts) -> str:
+    """Hash strings, numbers and arrays into a hex key."""
+    h = hashlib.sha256()
+    for p in parts:
+        if isinstance(p, np.ndarray):
+            h.update(str(p.dtype).encode())
+            h.update(str(p.shape).encode())
+            h.update(np.ascontiguousarray(p).tobytes())
+        else:
+            h.update(repr(p).encode())
+        h.update(b"\x00")
+    return h.hexdigest()[:40]
+
+
+def _checksum(arrays) -> str:
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(arrays[name])
+        h.update(name.encode())
+        h.update(str(a.dtype).encode())
+        h.update(str(a.shape).encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def _path(key, folder):
+    return Path(folder) / f"{key}.npz"
+
+
+def load(key, folder=None):
+    """The arrays stored under ``key``, or None when absent, off or corrupt."""
+    folder = cache_dir() if folder is None else Path(folder)
+    if folder is None:
+        return None
+    path = _path(key, folder)
+    if not path.exists():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {k: data[k] for k in data.files}
+        stored = str(arrays.pop("__checksum__"))
+        if stored != _checksum(arrays):
+            raise ValueError("checksum mismatch")
+    except Exception as exc:  # any unreadable entry is recomputed, never trusted
+        warnings.warn(
+            f"cache entry {path} is corrupt ({exc}); it was removed and will be recomputed",
+            CacheWarning,
+            stacklevel=3,
+        )
+        try:
+            path.unlink()
+        except OSError:
+            pass
+        return None
+    return arrays
+
+
+def store(key, arrays, folder=None):
+    """Write ``arrays`` (a dict of ndarrays) under ``key``; returns the path or None."""
+    folder = cache_dir() if folder is None else Path(folder)
+    if folder is None:
+        return None
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        payload = dict(arrays)
+        payload["__checksum__"] = np.array(_checksum(arrays))
+        fd, tmp = tempfile.mkstemp(prefix=f".{key}.", suffix=".tmp", dir=folder)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, **payload)
+            os.replace(tmp, _path(key, folder))
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    except OSError as exc:
+        warnings.warn(f"could not write cache entry in {folder}: {exc}", CacheWarning, stacklevel=3)
+        return None
+    return _path(key, folder)
+
+
+def clear(folder=None) -> int:
+    """Remove every entry; returns how many files were removed."""
+    folder = cache_dir() if folder is None else Path(folder)
+    if folder is None or not folder.exists():
+        return 0
+    count = 0
+    for p in folder.glob("*.npz"):
+        p.unlink()
+        count += 1
+    return count

@@ -1,0 +1,230 @@
+"""Demo data made by code: deterministic shapes and maps with planted defects.
+
+Nothing here reads a file: the meshes are generated, so they ship with the
+package under its own licence. Every generator returns a :class:`DemoData`
+whose ``masks`` say where the defects were planted, so that tests, notebooks
+and the CLI can check that the indicators find them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .shape import Shape, as_shape
+
+__all__ = ["DemoData", "icosphere", "sphere_north_pole", "creature", "demo_pair", "collapse_patch", "geodesic_ball"]
+
+
+@dataclass
+class DemoData:
+    """A source, a target, a map between them and where its defects are.
+
+    Attributes
+    ----------
+    source, target : Shape
+    map : (n_source,) int ndarray
+        The map source → target (see :mod:`mapwidget.fmap` for the convention).
+    masks : dict of str to bool ndarray
+        Planted regions; the key says on which shape (``source_*``/``target_*``).
+    info : dict
+        Parameters used and a short description.
+    """
+
+    source: Shape
+    target: Shape
+    map: np.ndarray
+    masks: dict = field(default_factory=dict)
+    info: dict = field(default_factory=dict)
+
+    def __iter__(self):
+        return iter((self.source, self.target, self.map))
+
+
+def icosphere(subdivisions=3, radius=1.0, name="sphere"):
+    """Unit icosphere (trimesh), as a Shape."""
+    import trimesh
+
+    m = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
+    return Shape(m.vertices, m.faces, name=name)
+
+
+def geodesic_ball(shape, center, radius):
+    """(n_vertices,) bool mask of vertices within graph distance ``radius`` of ``center``."""
+    from .metrics import geodesic_distances
+
+    shape = as_shape(shape)
+    return geodesic_distances(shape, [int(center)])[0] <= radius
+
+
+def collapse_patch(shape, t, center, radius, to):
+    """Plant a collapse: send a geodesic patch of the source to one target vertex.
+
+    Parameters
+    ----------
+    shape : Shape
+        The source shape (distances are measured on it).
+    t : (n_source,) int ndarray
+        The map to damage (copied).
+    center : int
+        Source vertex at the centre of the patch.
+    radius : float
+        Graph-geodesic radius of the patch, in the mesh's units.
+    to : int
+        Target vertex that receives the whole patch.
+
+    Returns
+    -------
+    t : (n_source,) int ndarray
+        The damaged map.
+    patch : (n_source,) bool ndarray
+        The source vertices that were redirected.
+    """
+    patch = geodesic_ball(shape, center, radius)
+    t = np.array(t, dtype=np.int64, copy=True)
+    t[patch] = int(to)
+    return t, patch
+
+
+def sphere_north_pole(subdivisions=4, fraction=0.03, seed=0):
+    """The paper's Figure 3: an identity map that sends scattered vertices to the pole.
+
+    Parameters
+    ----------
+    subdivisions : int
+        Icosphere level (4 gives 2,562 vertices).
+    fraction : float
+        Share of the vertices, drawn at random over the whole sphere, that are
+        sent to the north pole.
+    seed : int
+
+    Returns
+    -------
+    DemoData
+        ``masks["source_sent"]``: the vertices sent to the pole;
+        ``info["pole"]``: the north-pole vertex.
+    """
+    sphere = icosphere(subdivisions, name="sphere")
+    n = sphere.n_vertices
+    pole = int(np.argmax(sphere.vertices[:, 2]))
+    rng = np.random.default_rng(seed)
+    candidates = np.setdiff1d(np.arange(n), [pole])
+    sent = np.zeros(n, dtype=bool)
+    sent[rng.choice(candidates, size=max(1, int(round(fraction * n))), replace=False)] = True
+    t = np.arange(n)
+    t[sent] = pole
+    return DemoData(sphere, sphere, t, {"source_sent": sent}, {"pole": pole, "fraction": fraction, "description": "identity map of a sphere with scattered vertices sent to the north pole (paper Fig. 3)"})
+
+
+# A four-legged creature as a star-shaped surface: a body ellipsoid with smooth
+# radial bumps for legs, head and tail. Directions are unit vectors.
+_LIMBS = {
+    "head": ((1.0, 0.0, 0.35), 1.0, 0.05),
+    "tail": ((-1.0, 0.0, 0.25), 1.1, 0.012),
+    "leg_front_left": ((0.55, 0.45, -0.7), 1.15, 0.018),
+    "leg_front_right": ((0.55, -0.45, -0.7), 1.15, 0.018),
+    "leg_back_left": ((-0.55, 0.45, -0.7), 1.15, 0.018),
+    "leg_back_right": ((-0.55, -0.45, -0.7), 1.15, 0.018),
+}
+
+
+def _limb_weights(directions):
+    out = {}
+    for name, (d, height, width) in _LIMBS.items():
+        d = np.asarray(d) / np.linalg.norm(d)
+        out[name] = height * np.exp(-(1.0 - directions @ d) / width)
+    return out
+
+
+def creature(subdivisions=4, name="creature"):
+    """A smooth four-legged body with head and tail (star-shaped, genus 0).
+
+    Returns
+    -------
+    shape : Shape
+    limbs : dict of str to (n_vertices,) ndarray
+        Smooth weight of each limb at each vertex (1 near its tip, 0 far away).
+    """
+    sphere = icosphere(subdivisions)
+    u = sphere.vertices / np.linalg.norm(sphere.vertices, axis=1, keepdims=True)
+    weights = _limb_weights(u)
+    r = 1.0 + sum(weights.values())
+    body = np.array([1.3, 0.75, 0.7])
+    v = u * r[:, None] * body
+    limbs = {k: w / w.max() for k, w in weights.items()}
+    return Shape(v, sphere.faces, name=name), limbs
+
+
+def demo_pair(subdivisions=4, inflate=1.6, patch_radius=0.35, seed=0):
+    """A creature and a posed, partly inflated copy, with a map carrying two defects.
+
+    Defects planted in the map source → target:
+
+    1. **Area change**: the target's head is inflated by ``inflate`` (radially about
+       the head's centre) while the map stays the identity there, so the head of
+       the target receives too little measure (the shrink end).
+    2. **Misplaced patch**: a patch around the tip of the front-left leg is sent
+       to the tip of the back-right leg. The destination receives double measure
+       (the stretch end) and the true image of the patch receives none (shrink).
+
+    The target's tail is also bent upwards, a near-isometric pose change that a
+    good indicator should not flag.
+
+    Returns
+    -------
+    DemoData
+        masks: ``target_inflated``, ``source_patch``, ``target_patch_true_image``,
+        ``target_patch_destination``.
+    """
+    source, limbs = creature(subdivisions, name="creature")
+    v = source.vertices.copy()
+
+    # pose: bend the tail upwards about a horizontal axis at the tail root
+    tail = limbs["tail"]
+    bend = np.clip((tail - 0.05) / 0.5, 0.0, 1.0)
+    root = np.array([-1.3, 0.0, 0.2])
+    angle = 0.7 * bend
+    rel = v - root
+    c, s = np.cos(angle), np.sin(angle)
+    x = c * rel[:, 0] - s * rel[:, 2]
+    z = s * rel[:, 0] + c * rel[:, 2]
+    v = np.where(bend[:, None] > 0, np.stack([x, rel[:, 1], z], 1) + root, v)
+
+    # area change: inflate the head
+    head = limbs["head"]
+    head_mask = head > 0.25
+    centre = (head[:, None] * v).sum(0) / head.sum()
+    grow = 1.0 + (inflate - 1.0) * np.clip((head - 0.1) / 0.4, 0.0, 1.0)
+    v = centre + (v - centre) * grow[:, None]
+    target = Shape(v, source.faces, name="creature (posed, inflated)")
+
+    # misplaced patch: front-left leg tip -> back-right leg tip
+    src_tip = int(np.argmax(limbs["leg_front_left"]))
+    dst_tip = int(np.argmax(limbs["leg_back_right"]))
+    patch = geodesic_ball(source, src_tip, patch_radius)
+    dest = geodesic_ball(source, dst_tip, patch_radius)
+    t = np.arange(source.n_vertices)
+    # rigidly carry the patch's offsets from its tip to the other tip, then snap
+    from scipy.spatial import cKDTree
+
+    offsets = source.vertices[patch] - source.vertices[src_tip]
+    offsets[:, 0] *= -1.0  # the back leg faces the other way along the body
+    offsets[:, 1] *= -1.0
+    dest_idx = np.flatnonzero(dest)
+    near = cKDTree(source.vertices[dest_idx]).query(source.vertices[dst_tip] + offsets)[1]
+    t[patch] = dest_idx[near]
+    masks = {
+        "target_inflated": head_mask,
+        "source_patch": patch,
+        "target_patch_true_image": patch.copy(),
+        "target_patch_destination": dest,
+    }
+    info = {
+        "inflate": inflate,
+        "patch_radius": patch_radius,
+        "patch_center": src_tip,
+        "patch_destination": dst_tip,
+        "description": "creature -> posed copy with an inflated head and a leg-tip patch sent to another leg",
+    }
+    return DemoData(source, target, t, masks, info)

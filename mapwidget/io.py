@@ -1,0 +1,332 @@
+"""Reading meshes and maps, keeping vertex order.
+
+OFF and OBJ are parsed here (vertex order exactly as in the file, errors that
+name the file and line); PLY, STL and the rest go through trimesh with
+``process=False``, which also keeps vertex order.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from .shape import MeshWarning, Shape
+
+__all__ = ["load_shape", "load_map", "save_map", "map_from_vts", "load_vts"]
+
+
+def _fail(path, line, msg):
+    where = f"{path}, line {line}" if line is not None else str(path)
+    return ValueError(f"{where}: {msg}")
+
+
+def _content_lines(path):
+    """(line_number, text) for each line that is not blank or a comment."""
+    try:
+        with open(path, "r", encoding="utf-8", errors="replace") as fh:
+            raw = fh.readlines()
+    except OSError as exc:
+        raise OSError(f"cannot read {path}: {exc.strerror or exc}") from exc
+    out = []
+    for no, text in enumerate(raw, start=1):
+        text = text.split("#", 1)[0].strip()
+        if text:
+            out.append((no, text))
+    return out
+
+
+def _fan(polys):
+    """Triangulate polygons given as lists of indices (fan from the first corner)."""
+    tris = []
+    n_split = 0
+    for p in polys:
+        if len(p) > 3:
+            n_split += 1
+        for j in range(1, len(p) - 1):
+            tris.append((p[0], p[j], p[j + 1]))
+    return np.asarray(tris, dtype=np.int64).reshape(-1, 3), n_split
+
+
+def _read_off(path):
+    lines = _content_lines(path)
+    if not lines:
+        raise _fail(path, None, "the file is empty; expected an OFF header")
+    no, head = lines[0]
+    tokens = head.split()
+    if not tokens[0].upper().endswith("OFF"):
+        raise _fail(path, no, f"expected the OFF header, found {head[:40]!r}")
+    rest = tokens[1:]
+    pos = 1
+    if not rest:
+        if len(lines) < 2:
+            raise _fail(path, no, "the file ends after the header; expected 'n_vertices n_faces n_edges'")
+        no, counts = lines[1]
+        rest = counts.split()
+        pos = 2
+    try:
+        nv, nf = int(rest[0]), int(rest[1])
+    except (ValueError, IndexError):
+        raise _fail(path, no, f"expected 'n_vertices n_faces n_edges', found {' '.join(rest)[:40]!r}") from None
+    body = lines[pos:]
+    if len(body) < nv + nf:
+        have_v = min(len(body), nv)
+        last = lines[-1][0]
+        raise _fail(
+            path,
+            last,
+            f"truncated: the header promises {nv} vertices and {nf} faces, but the file "
+            f"ends after {have_v} vertices and {max(0, len(body) - nv)} faces",
+        )
+    verts = np.empty((nv, 3))
+    for i in range(nv):
+        no, text = body[i]
+        parts = text.split()
+        try:
+            verts[i] = [float(parts[0]), float(parts[1]), float(parts[2])]
+        except (ValueError, IndexError):
+            raise _fail(path, no, f"vertex {i}: expected three numbers, found {text[:60]!r}") from None
+    polys = []
+    for i in range(nf):
+        no, text = body[nv + i]
+        parts = text.split()
+        try:
+            count = int(parts[0])
+            idx = [int(x) for x in parts[1 : 1 + count]]
+        except (ValueError, IndexError):
+            raise _fail(path, no, f"face {i}: expected 'count i j k', found {text[:60]!r}") from None
+        if len(idx) != count or count < 3:
+            raise _fail(path, no, f"face {i}: expected {count} vertex indices (at least 3), found {text[:60]!r}")
+        bad = [x for x in idx if x < 0 or x >= nv]
+        if bad:
+            raise _fail(path, no, f"face {i} indexes vertex {bad[0]}, but the file has {nv} vertices (0..{nv - 1})")
+        polys.append(idx)
+    return verts, polys
+
+
+def _read_obj(path):
+    verts = []
+    polys = []
+    lines = _content_lines(path)
+    for no, text in lines:
+        parts = text.split()
+        tag = parts[0]
+        if tag == "v":
+            try:
+                verts.append((float(parts[1]), float(parts[2]), float(parts[3])))
+            except (ValueError, IndexError):
+                raise _fail(path, no, f"expected 'v x y z', found {text[:60]!r}") from None
+        elif tag == "f":
+            idx = []
+            for tok in parts[1:]:
+                try:
+                    j = int(tok.split("/")[0])
+                except ValueError:
+                    raise _fail(path, no, f"bad face entry {tok!r}") from None
+                # OBJ is 1-based; negative indices count back from the latest vertex
+                j = j - 1 if j > 0 else len(verts) + j
+                if j < 0 or j >= len(verts):
+                    raise _fail(path, no, f"face refers to vertex {tok.split('/')[0]}, but only {len(verts)} vertices are defined so far")
+                idx.append(j)
+            if len(idx) < 3:
+                raise _fail(path, no, f"a face needs at least 3 vertices, found {text[:60]!r}")
+            polys.append(idx)
+    if not verts:
+        raise _fail(path, None, "no vertices ('v' lines) found; is this an OBJ mesh?")
+    if not polys:
+        raise _fail(path, None, "no faces ('f' lines) found; mapwidget needs a triangle mesh, not a point cloud")
+    return np.asarray(verts), polys
+
+
+def load_shape(path, name=None) -> Shape:
+    """Read a triangle mesh, keeping the vertex order of the file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        OFF and OBJ are parsed directly; PLY, STL and other formats go through
+        ``trimesh.load(path, process=False)``. Polygons are fan-triangulated
+        with a :class:`MeshWarning`.
+    name : str, optional
+        Default: the file name without its extension.
+
+    Returns
+    -------
+    Shape
+    """
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"no mesh file at {path}")
+    if path.is_dir():
+        raise IsADirectoryError(f"{path} is a folder, not a mesh file")
+    name = path.stem if name is None else name
+    suffix = path.suffix.lower()
+    if path.stat().st_size == 0:
+        raise _fail(path, None, "the file is empty")
+    if suffix == ".off":
+        verts, polys = _read_off(path)
+    elif suffix == ".obj":
+        verts, polys = _read_obj(path)
+    else:
+        verts, polys = _read_with_trimesh(path)
+    faces, n_split = _fan(polys) if isinstance(polys, list) else (polys, 0)
+    if n_split:
+        warnings.warn(f"{path}: {n_split} polygons with more than 3 corners were split into triangles", MeshWarning, stacklevel=2)
+    if faces.shape[0] == 0:
+        raise _fail(path, None, "the mesh has no faces; mapwidget needs a triangle mesh")
+    try:
+        return Shape(verts, faces, name=name)
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
+
+
+def _read_with_trimesh(path):
+    import trimesh
+
+    try:
+        mesh = trimesh.load(path, process=False, force="mesh")
+    except Exception as exc:  # trimesh raises many kinds for bad files
+        raise ValueError(f"{path}: could not be read as a mesh ({type(exc).__name__}: {exc})") from None
+    v = np.asarray(getattr(mesh, "vertices", np.empty((0, 3))))
+    f = np.asarray(getattr(mesh, "faces", np.empty((0, 3))))
+    if v.shape[0] == 0:
+        raise ValueError(f"{path}: no vertices could be read (empty or truncated file?)")
+    if f.ndim != 2 or f.shape[0] == 0:
+        raise ValueError(f"{path}: no faces could be read; mapwidget needs a triangle mesh, not a point cloud")
+    return v, f
+
+
+def load_map(path, base=0, column=0):
+    """Read a point-to-point map: text (one index per line, or a column), or ``.npy``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``.npy``: a 1-D integer array. ``.vts``: use :func:`map_from_vts`.
+        Anything else is text with one integer per line; with several columns,
+        ``column`` picks one. Lines starting with ``#`` are comments.
+    base : {0, 1}
+        Index of the first vertex in the file; 1-based files (Matlab) use 1.
+    column : int
+        Column to read from a multi-column text file.
+
+    Returns
+    -------
+    (n,) int64 ndarray, 0-based
+    """
+    path = Path(path)
+    if base not in (0, 1):
+        raise ValueError(f"base must be 0 or 1, got {base!r}")
+    if not path.exists():
+        raise FileNotFoundError(f"no map file at {path}")
+    if path.suffix.lower() == ".vts":
+        raise ValueError(f"{path} is a .vts correspondence file; use mapwidget.map_from_vts(source_vts, target_vts, n_source)")
+    if path.suffix.lower() == ".npy":
+        values = np.load(path, allow_pickle=False)
+        if values.ndim != 1:
+            raise ValueError(f"{path}: expected a 1-D array of indices, got shape {values.shape}")
+        from .shape import _as_index_array
+
+        values = _as_index_array(values, str(path), "a map file holds one integer index per source vertex")
+    else:
+        lines = _content_lines(path)
+        if not lines:
+            raise _fail(path, None, "the map file is empty")
+        values = np.empty(len(lines), dtype=np.int64)
+        for i, (no, text) in enumerate(lines):
+            parts = text.replace(",", " ").split()
+            try:
+                token = parts[column]
+            except IndexError:
+                raise _fail(path, no, f"expected at least {column + 1} columns, found {text[:60]!r}") from None
+            try:
+                value = float(token)
+            except ValueError:
+                hint = " (a header line? remove it)" if i == 0 else ""
+                raise _fail(path, no, f"{token[:30]!r} is not a vertex index{hint}") from None
+            if not np.isfinite(value) or value != int(value):
+                raise _fail(path, no, f"{token!r} is not a whole number")
+            values[i] = int(value)
+    if base == 1:
+        if values.min() < 1:
+            raise ValueError(f"{path}: base=1 was given but the file contains index {values.min()}; is it 0-based? use base=0")
+        values = values - 1
+    return values
+
+
+def save_map(path, t, base=0):
+    """Write a map as text, one index per line (``base`` added)."""
+    np.savetxt(path, np.asarray(t, dtype=np.int64) + int(base), fmt="%d")
+
+
+def load_vts(path):
+    """Read a ``.vts`` file: 1-based vertex indices, first column, one per row.
+
+    Returns
+    -------
+    (m,) int64 ndarray, still 1-based
+    """
+    path = Path(path)
+    lines = _content_lines(path)
+    if not lines:
+        raise _fail(path, None, "the .vts file is empty")
+    out = np.empty(len(lines), dtype=np.int64)
+    for i, (no, text) in enumerate(lines):
+        try:
+            out[i] = int(text.split()[0])
+        except ValueError:
+            raise _fail(path, no, f"{text[:30]!r} is not a vertex index") from None
+    if out.min() < 1:
+        raise _fail(path, None, f"contains index {out.min()}, but .vts files are 1-based")
+    return out
+
+
+def map_from_vts(vts_source, vts_target, n_source, source=None):
+    """Partial ground-truth map from two ``.vts`` correspondence files.
+
+    Row r of both files names the same point on the two shapes (1-based), so
+    ``t[vts_source[r] - 1] = vts_target[r] - 1``.
+
+    Parameters
+    ----------
+    vts_source, vts_target : path or (m,) array_like of int
+        1-based vertex indices on the source and the target.
+    n_source : int
+        Number of source vertices.
+    source : Shape, optional
+        When given, vertices with no correspondence take the image of the
+        nearest (Euclidean) vertex that has one, giving a complete map; ``mask``
+        still tells which entries are ground truth.
+
+    Returns
+    -------
+    t : (n_source,) int64 ndarray
+        0-based target indices; -1 where unknown (unless ``source`` is given).
+    mask : (n_source,) bool ndarray
+        True where ``t`` is ground truth.
+    """
+    a = load_vts(vts_source) if isinstance(vts_source, (str, os.PathLike)) else np.asarray(vts_source, dtype=np.int64)
+    b = load_vts(vts_target) if isinstance(vts_target, (str, os.PathLike)) else np.asarray(vts_target, dtype=np.int64)
+    if a.shape != b.shape:
+        raise ValueError(f"the .vts files have {a.size} and {b.size} rows; row r of each must name the same point")
+    if a.min() < 1 or a.max() > n_source:
+        raise ValueError(f"source .vts indices must lie in 1..{n_source} (1-based), found {a.min()}..{a.max()}")
+    t = np.full(n_source, -1, dtype=np.int64)
+    t[a - 1] = b - 1
+    mask = t >= 0
+    if source is not None:
+        from scipy.spatial import cKDTree
+
+        from .shape import as_shape
+
+        source = as_shape(source, "source")
+        if source.n_vertices != n_source:
+            raise ValueError(f"source has {source.n_vertices} vertices but n_source={n_source}")
+        known = np.flatnonzero(mask)
+        unknown = np.flatnonzero(~mask)
+        if unknown.size:
+            near = known[cKDTree(source.vertices[known]).query(source.vertices[unknown])[1]]
+            t[unknown] = t[near]
+    return t, mask

@@ -1,0 +1,220 @@
+"""Classic map-quality measures, set beside the spectral indicators.
+
+Geodesic distances here are graph distances along mesh edges (Dijkstra,
+scipy.sparse.csgraph): a slight over-estimate of the true surface distance,
+exact enough to count "edges away".
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import dijkstra
+from scipy.sparse.linalg import spsolve
+
+from .shape import as_shape, check_map
+
+__all__ = [
+    "area_distortion",
+    "smoothed_area_distortion",
+    "orthogonality_error",
+    "coverage",
+    "geodesic_distances",
+    "geodesic_error",
+    "reconstruction_error",
+    "detection_auc",
+    "UNITS",
+]
+
+UNITS = ("edges", "sqrt_area")
+
+
+def area_distortion(source_mass, target_mass, t):
+    """Naive per-vertex area distortion ``d(x) = μ_M(x) / μ_N(T(x))`` (paper Fig. 2c).
+
+    Parameters
+    ----------
+    source_mass : (n_source,) ndarray
+    target_mass : (n_target,) ndarray
+        Measures on the same footing (both normalised, or both raw).
+    t : (n_source,) int ndarray
+
+    Returns
+    -------
+    (n_source,) ndarray
+    """
+    t = check_map(t, len(source_mass), len(target_mass), warn_coverage=False)
+    return np.asarray(source_mass) / np.asarray(target_mass)[t]
+
+
+def smoothed_area_distortion(shape, distortion, time=None):
+    """Heat-diffused distortion (paper Fig. 2d): one implicit step ``(F + tW)⁻¹ F d``.
+
+    Parameters
+    ----------
+    shape : Shape
+        The shape on which ``distortion`` lives (the source).
+    distortion : (n_vertices,) ndarray
+    time : float, optional
+        Diffusion time; default ``25 * mean_edge_length**2`` (about five rings).
+    """
+    shape = as_shape(shape)
+    d = np.asarray(distortion, dtype=np.float64)
+    if d.shape != (shape.n_vertices,):
+        raise ValueError(f"distortion has shape {d.shape}, expected ({shape.n_vertices},)")
+    time = 25.0 * shape.mean_edge_length**2 if time is None else float(time)
+    F = sp.diags(np.maximum(shape.voronoi_mass, 1e-12 * shape.voronoi_mass.mean()))
+    return spsolve((F + time * shape.stiffness).tocsc(), F @ d)
+
+
+def orthogonality_error(C):
+    """``‖CᵀC − I‖_F`` for a ``(k_source, k)`` functional map."""
+    C = np.asarray(C)
+    return float(np.linalg.norm(C.T @ C - np.eye(C.shape[1])))
+
+
+def coverage(t, target, measure=None):
+    """Fraction of the target's measure that the map reaches.
+
+    Parameters
+    ----------
+    t : (n_source,) int ndarray
+    target : Shape
+    measure : (n_target,) ndarray, optional
+        Default: Voronoi area.
+
+    Returns
+    -------
+    float in [0, 1]
+    """
+    target = as_shape(target, "target")
+    mu = target.voronoi_mass if measure is None else np.asarray(measure, dtype=np.float64)
+    t = check_map(t, len(t), target.n_vertices, warn_coverage=False)
+    hit = np.zeros(target.n_vertices, dtype=bool)
+    hit[t] = True
+    return float(mu[hit].sum() / mu.sum())
+
+
+def _unit(shape, units):
+    if units == "edges":
+        return shape.mean_edge_length
+    if units == "sqrt_area":
+        return np.sqrt(shape.area)
+    raise ValueError(f"units must be one of {UNITS}, got {units!r}")
+
+
+def geodesic_distances(shape, sources):
+    """Graph geodesic distances from each vertex in ``sources`` to every vertex.
+
+    Returns
+    -------
+    (len(sources), n_vertices) ndarray
+    """
+    shape = as_shape(shape)
+    return dijkstra(shape.graph, directed=False, indices=np.asarray(sources, dtype=np.int64))
+
+
+def geodesic_error(target, t, t_true, mask=None, units="edges", n_samples=None, seed=0):
+    """Per-vertex geodesic error of a map against a ground truth.
+
+    Parameters
+    ----------
+    target : Shape
+        N, where the distances are measured.
+    t, t_true : (n_source,) int ndarray
+        The map and the ground truth M → N.
+    mask : (n_source,) bool ndarray, optional
+        Where the ground truth is known (e.g. from :func:`mapwidget.map_from_vts`).
+    units : {"edges", "sqrt_area"}
+        Divide by the target's mean edge length (default: errors read as "edges
+        away") or by the square root of its area (the field's normalised error).
+    n_samples : int, optional
+        Evaluate at this many random source vertices only (large meshes); the
+        returned ``indices`` say which.
+
+    Returns
+    -------
+    errors : (m,) ndarray
+    indices : (m,) int ndarray
+        The source vertices the errors belong to.
+    """
+    target = as_shape(target, "target")
+    n_source = len(np.asarray(t))
+    t = check_map(t, n_source, target.n_vertices, warn_coverage=False)
+    t_true = check_map(t_true, n_source, target.n_vertices, name="ground truth", warn_coverage=False)
+    idx = np.arange(n_source) if mask is None else np.flatnonzero(np.asarray(mask, dtype=bool))
+    if n_samples is not None and n_samples < idx.size:
+        idx = np.sort(np.random.default_rng(seed).choice(idx, size=n_samples, replace=False))
+    truth = t_true[idx]
+    uniq, inverse = np.unique(truth, return_inverse=True)
+    errors = np.empty(idx.size)
+    # rows of the distance matrix, in chunks to bound memory on large meshes
+    chunk = max(1, int(2e7 // target.n_vertices))
+    for start in range(0, uniq.size, chunk):
+        rows = geodesic_distances(target, uniq[start : start + chunk])
+        sel = (inverse >= start) & (inverse < start + chunk)
+        errors[sel] = rows[inverse[sel] - start, t[idx[sel]]]
+    return errors / _unit(target, units), idx
+
+
+def reconstruction_error(source, target, t, k=200, ranks=None, k_source=None, units="edges", n_samples=2000, seed=0, **analysis_kwargs):
+    """Mean geodesic error of the map rebuilt from its rank-r summary (paper §4.5, Fig. 7).
+
+    Parameters
+    ----------
+    source, target : Shape-like
+    t : (n_source,) int ndarray
+    k : int
+        Scale of the functional map (paper: 200).
+    ranks : sequence of int, optional
+        Ranks r to evaluate; default a spread from 1 to k.
+    k_source : int, optional
+        Default ``k`` (the paper's square ``k x k`` setting).
+    units : {"edges", "sqrt_area"}
+        Default: in units of the target's mean edge length, so 1 means "one
+        edge away" on average.
+    n_samples : int, optional
+        Source vertices at which the error is measured (all when fewer).
+
+    Returns
+    -------
+    ranks : (m,) int ndarray
+    errors : (m,) ndarray
+        Mean error for each rank; the last rank equal to k is the plain
+        Laplace–Beltrami conversion.
+    """
+    from .analysis import analyze_map
+
+    analysis = analyze_map(source, target, t, k=k, k_source=k if k_source is None else k_source, **analysis_kwargs)
+    if ranks is None:
+        ranks = [r for r in (1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30, 40, 50, 75, 100, 125, 150, 175, 200, 250, 300) if r <= k]
+        if ranks[-1] != k:
+            ranks.append(k)
+    ranks = np.asarray(sorted(set(int(r) for r in ranks)))
+    errors = []
+    for r in ranks:
+        rebuilt = analysis.reconstruct_map(int(r))
+        e, _ = geodesic_error(analysis.target, rebuilt, analysis.map, units=units, n_samples=n_samples, seed=seed)
+        errors.append(e.mean())
+    return ranks, np.asarray(errors)
+
+
+def detection_auc(scores, labels):
+    """Area under the ROC curve of ``scores`` for the boolean ``labels``.
+
+    The probability that a random positive scores above a random negative
+    (ties count a half). 1 means the scores separate the planted region
+    perfectly, 0.5 is chance.
+    """
+    from scipy.stats import rankdata
+
+    scores = np.asarray(scores, dtype=np.float64)
+    labels = np.asarray(labels, dtype=bool)
+    if scores.shape != labels.shape:
+        raise ValueError(f"scores {scores.shape} and labels {labels.shape} differ in shape")
+    n_pos = int(labels.sum())
+    n_neg = labels.size - n_pos
+    if n_pos == 0 or n_neg == 0:
+        raise ValueError("labels must contain both positives and negatives")
+    ranks = rankdata(scores)
+    return float((ranks[labels].sum() - n_pos * (n_pos + 1) / 2) / (n_pos * n_neg))

@@ -1,0 +1,340 @@
+"""Triangle meshes and the checks that every input goes through.
+
+A :class:`Shape` is an immutable triangle mesh: its arrays are read-only, so
+derived quantities (edges, areas, components) are computed once and cached.
+Vertex order is never changed, because point-to-point maps index vertices.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import warnings
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+__all__ = ["Shape", "as_shape", "check_map", "MapWarning", "MeshWarning"]
+
+
+class MeshWarning(UserWarning):
+    """A mesh was accepted but changed or flagged (quads split, degenerate faces)."""
+
+
+class MapWarning(UserWarning):
+    """A map was accepted but looks suspicious (low coverage of the target)."""
+
+
+def _as_index_array(values, what, fix):
+    """Integer array from ints or integral floats; reject NaN and fractions."""
+    arr = np.asarray(values)
+    if arr.dtype == object:
+        raise ValueError(f"{what} must be numeric, got an object array; {fix}")
+    if arr.dtype.kind == "b":
+        raise ValueError(f"{what} must hold integer indices, got booleans; {fix}")
+    if arr.dtype.kind == "f":
+        if not np.all(np.isfinite(arr)):
+            bad = np.flatnonzero(~np.isfinite(arr.ravel()))[0]
+            raise ValueError(
+                f"{what} has a non-finite entry (NaN or inf) at position {bad}; {fix}"
+            )
+        rounded = np.rint(arr)
+        if not np.array_equal(rounded, arr):
+            bad = np.flatnonzero((rounded != arr).ravel())[0]
+            raise ValueError(
+                f"{what} has a non-integer entry {arr.ravel()[bad]!r} at position "
+                f"{bad}; indices must be whole numbers. {fix}"
+            )
+        arr = rounded
+    elif arr.dtype.kind not in "iu":
+        raise ValueError(f"{what} must hold integer indices, got dtype {arr.dtype}; {fix}")
+    return arr.astype(np.int64)
+
+
+def _triangulate(faces):
+    """Split quads (a b c d) into (a b c), (a c d)."""
+    return np.concatenate([faces[:, [0, 1, 2]], faces[:, [0, 2, 3]]], axis=0)
+
+
+class Shape:
+    """A triangle mesh with a fixed vertex order.
+
+    Parameters
+    ----------
+    vertices : (n_vertices, 3) array_like of float
+        Vertex positions; converted to float64.
+    faces : (n_faces, 3) array_like of int
+        Vertex indices of each triangle (0-based). Quads ``(n_faces, 4)`` are
+        split into two triangles each, with a :class:`MeshWarning`.
+    name : str, optional
+        Shown in reprs, plots and error messages.
+
+    Notes
+    -----
+    Faces with a repeated vertex index have no area and no stiffness; they are
+    dropped with a :class:`MeshWarning`. Vertices that no face uses are kept so
+    that maps stay valid (see :func:`mapwidget.geometry.mass`).
+    """
+
+    def __init__(self, vertices, faces, name=None):
+        label = f"shape {name!r}" if name else "shape"
+        v = np.asarray(vertices)
+        if v.dtype == object or v.dtype.kind not in "iuf":
+            raise ValueError(f"{label}: vertices must be numeric, got dtype {v.dtype}")
+        if v.ndim != 2 or v.shape[1] != 3:
+            raise ValueError(
+                f"{label}: vertices must have shape (n_vertices, 3), got {v.shape}"
+            )
+        v = np.ascontiguousarray(v, dtype=np.float64)
+        if not np.all(np.isfinite(v)):
+            rows = np.flatnonzero(~np.all(np.isfinite(v), axis=1))
+            raise ValueError(
+                f"{label}: {rows.size} vertices have NaN or infinite coordinates "
+                f"(first at vertex {rows[0]}); remove or repair them before analysis"
+            )
+        if v.shape[0] < 3:
+            raise ValueError(f"{label}: needs at least 3 vertices, got {v.shape[0]}")
+
+        f = np.asarray(faces)
+        if f.ndim != 2 or f.shape[0] == 0:
+            raise ValueError(
+                f"{label}: faces must have shape (n_faces, 3) with at least one face, "
+                f"got {f.shape}"
+            )
+        f = _as_index_array(f, f"{label}: faces", "faces are 0-based vertex indices")
+        if f.shape[1] == 4:
+            warnings.warn(
+                f"{label}: {f.shape[0]} quad faces were split into triangles",
+                MeshWarning,
+                stacklevel=2,
+            )
+            f = _triangulate(f)
+        elif f.shape[1] != 3:
+            raise ValueError(
+                f"{label}: faces must be triangles (n_faces, 3) or quads (n_faces, 4), "
+                f"got {f.shape}; triangulate the mesh first (e.g. trimesh)"
+            )
+        n = v.shape[0]
+        if f.min() < 0 or f.max() >= n:
+            bad = int(f.min()) if f.min() < 0 else int(f.max())
+            row = int(np.flatnonzero(np.any((f < 0) | (f >= n), axis=1))[0])
+            hint = " (1-based faces? subtract 1)" if f.min() >= 1 and f.max() == n else ""
+            raise ValueError(
+                f"{label}: face {row} indexes vertex {bad}, but the mesh has {n} "
+                f"vertices (valid: 0..{n - 1}){hint}"
+            )
+        repeated = (f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
+        if repeated.any():
+            warnings.warn(
+                f"{label}: dropped {int(repeated.sum())} faces with a repeated vertex",
+                MeshWarning,
+                stacklevel=2,
+            )
+            f = f[~repeated]
+            if f.shape[0] == 0:
+                raise ValueError(f"{label}: no face is left after dropping degenerate ones")
+        v.setflags(write=False)
+        f = np.ascontiguousarray(f)
+        f.setflags(write=False)
+        self.vertices = v
+        self.faces = f
+        self.name = name
+
+    # -- sizes -------------------------------------------------------------
+    @property
+    def n_vertices(self) -> int:
+        return self.vertices.shape[0]
+
+    @property
+    def n_faces(self) -> int:
+        return self.faces.shape[0]
+
+    def __repr__(self):
+        name = f"{self.name!r}, " if self.name else ""
+        return f"Shape({name}{self.n_vertices} vertices, {self.n_faces} faces)"
+
+    # -- derived, cached ---------------------------------------------------
+    @cached_property
+    def edges(self):
+        """(n_edges, 2) int ndarray: unique undirected edges, smaller index first."""
+        e = np.concatenate([self.faces[:, [0, 1]], self.faces[:, [1, 2]], self.faces[:, [2, 0]]])
+        e = np.sort(e, axis=1)
+        return np.unique(e, axis=0)
+
+    @cached_property
+    def edge_lengths(self):
+        """(n_edges,) ndarray: Euclidean length of each edge."""
+        d = self.vertices[self.edges[:, 0]] - self.vertices[self.edges[:, 1]]
+        return np.linalg.norm(d, axis=1)
+
+    @cached_property
+    def mean_edge_length(self) -> float:
+        return float(self.edge_lengths.mean())
+
+    @cached_property
+    def face_areas(self):
+        """(n_faces,) ndarray: area of each triangle."""
+        v = self.vertices
+        f = self.faces
+        cross = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+        return 0.5 * np.linalg.norm(cross, axis=1)
+
+    @cached_property
+    def area(self) -> float:
+        return float(self.face_areas.sum())
+
+    @cached_property
+    def referenced(self):
+        """(n_vertices,) bool ndarray: vertices used by at least one face."""
+        used = np.zeros(self.n_vertices, dtype=bool)
+        used[self.faces.ravel()] = True
+        return used
+
+    @cached_property
+    def graph(self):
+        """(n, n) sparse matrix of edge lengths (the mesh's edge graph)."""
+        e = self.edges
+        w = self.edge_lengths
+        n = self.n_vertices
+        g = sp.coo_matrix((w, (e[:, 0], e[:, 1])), shape=(n, n))
+        return (g + g.T).tocsr()
+
+    @cached_property
+    def component_labels(self):
+        """(n_vertices,) int ndarray: connected component of each vertex."""
+        return connected_components(self.graph, directed=False)[1]
+
+    @cached_property
+    def n_components(self) -> int:
+        """Connected components of the faces (unreferenced vertices not counted)."""
+        return int(np.unique(self.component_labels[self.referenced]).size)
+
+    @cached_property
+    def stiffness(self):
+        """(n, n) sparse csr_matrix: cotangent stiffness, see :func:`mapwidget.geometry.stiffness`."""
+        from .geometry import stiffness
+
+        return stiffness(self.vertices, self.faces)
+
+    @cached_property
+    def voronoi_mass(self):
+        """(n,) ndarray: mixed Voronoi vertex areas, see :func:`mapwidget.geometry.mass`."""
+        from .geometry import mass
+
+        return mass(self.vertices, self.faces, kind="voronoi")
+
+    @cached_property
+    def fingerprint(self) -> str:
+        """Hex digest of the vertex and face arrays: the mesh's identity for caching."""
+        h = hashlib.sha256()
+        h.update(np.asarray(self.vertices.shape, dtype=np.int64).tobytes())
+        h.update(self.vertices.tobytes())
+        h.update(np.asarray(self.faces.shape, dtype=np.int64).tobytes())
+        h.update(self.faces.astype(np.int64).tobytes())
+        return h.hexdigest()
+
+    def to_trimesh(self):
+        import trimesh
+
+        return trimesh.Trimesh(self.vertices.copy(), self.faces.copy(), process=False)
+
+
+def as_shape(obj, role="shape") -> Shape:
+    """Coerce a Shape, a ``trimesh.Trimesh``, a ``(vertices, faces)`` pair or a path.
+
+    Parameters
+    ----------
+    obj : Shape, trimesh.Trimesh, tuple of (vertices, faces), str or os.PathLike
+    role : str
+        Used in error messages ("source", "target").
+    """
+    if isinstance(obj, Shape):
+        return obj
+    if hasattr(obj, "vertices") and hasattr(obj, "faces"):
+        name = None
+        meta = getattr(obj, "metadata", None)
+        if isinstance(meta, dict):
+            name = meta.get("file_name") or meta.get("name")
+        return Shape(np.asarray(obj.vertices), np.asarray(obj.faces), name=name)
+    if isinstance(obj, (tuple, list)) and len(obj) == 2:
+        return Shape(obj[0], obj[1])
+    import os
+
+    if isinstance(obj, (str, os.PathLike)):
+        from .io import load_shape
+
+        return load_shape(obj)
+    raise TypeError(
+        f"{role} must be a mapwidget.Shape, a trimesh.Trimesh, a (vertices, faces) pair "
+        f"or a mesh file path, got {type(obj).__name__}"
+    )
+
+
+def check_map(t, n_source, n_target, name="map", warn_coverage=True):
+    """Validate a point-to-point map and return it as an int64 array.
+
+    Parameters
+    ----------
+    t : (n_source,) array_like of int
+        ``t[i]`` is the target vertex that source vertex ``i`` maps to.
+        Integral floats are accepted.
+    n_source, n_target : int
+        Vertex counts of the source and target shapes.
+
+    Raises
+    ------
+    ValueError
+        With the counts, the first bad index and a suggested fix.
+    """
+    arr = np.asarray(t)
+    if arr.ndim == 2 and 1 in arr.shape:
+        arr = arr.ravel()
+    if arr.ndim != 1:
+        raise ValueError(
+            f"{name} must be a 1-D array of target vertex indices, got shape {arr.shape}"
+        )
+    if arr.size == 0:
+        raise ValueError(
+            f"{name} is empty, but the source shape has {n_source} vertices; "
+            "a map needs one target index per source vertex"
+        )
+    arr = _as_index_array(arr, name, "a map holds one target vertex index per source vertex")
+    if arr.size != n_source:
+        hint = ""
+        if arr.size == n_target:
+            hint = (
+                " It has as many entries as the target has vertices: is it the map in "
+                "the other direction (target -> source)? Swap source and target."
+            )
+        raise ValueError(
+            f"{name} has {arr.size} entries but the source shape has {n_source} "
+            f"vertices (the target has {n_target}).{hint}"
+        )
+    lo, hi = int(arr.min()), int(arr.max())
+    if lo < 0:
+        i = int(np.flatnonzero(arr < 0)[0])
+        raise ValueError(
+            f"{name} has a negative index {arr[i]} at source vertex {i}; entries must "
+            f"be target vertex indices in 0..{n_target - 1}"
+        )
+    if hi >= n_target:
+        i = int(np.flatnonzero(arr >= n_target)[0])
+        hint = ""
+        if lo >= 1 and hi == n_target:
+            hint = " Every index lies in 1..n: the map looks 1-based; load it with base=1 (or subtract 1)."
+        raise ValueError(
+            f"{name} has index {arr[i]} at source vertex {i}, but the target shape has "
+            f"{n_target} vertices (valid: 0..{n_target - 1}).{hint}"
+        )
+    if warn_coverage:
+        hit = np.unique(arr).size
+        if hit < 0.1 * n_target:
+            warnings.warn(
+                f"{name} reaches only {hit} of the {n_target} target vertices "
+                f"({100 * hit / n_target:.1f}%); the shrink end of the spectrum will show "
+                "the uncovered part of the target",
+                MapWarning,
+                stacklevel=2,
+            )
+    return arr

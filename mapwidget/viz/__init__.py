@@ -1,0 +1,16 @@
+"""Widget and figure layer: pythreejs scenes, matplotlib plots, the inspectors.
+
+Depends on the engine; the engine never imports from here.
+"""
+
+from .static import plot_analysis
+
+__all__ = ["plot_analysis", "MapInspector", "CollectionInspector"]
+
+
+def __getattr__(name):
+    if name in ("MapInspector", "CollectionInspector"):
+        from . import inspector
+
+        return getattr(inspector, name)
+    raise AttributeError(f"module 'mapwidget.viz' has no attribute {name!r}")

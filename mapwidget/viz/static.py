@@ -1,0 +1,96 @@
+"""Static matplotlib figures: both shapes under one camera and colour scale.
+
+No browser is needed, so these serve paper figures, READMEs and CI.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .colors import DEFAULT_CMAP, shared_range, to_rgb
+
+__all__ = ["plot_analysis", "plot_singular_values", "draw_shape"]
+
+
+def _light(shape):
+    """Per-face Lambert shading factor in [0.35, 1] from a fixed head light."""
+    v, f = shape.vertices, shape.faces
+    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    light = np.array([0.3, -0.5, 0.8])
+    light /= np.linalg.norm(light)
+    return 0.35 + 0.65 * np.abs(n @ light)
+
+
+def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=15, azim=-60):
+    """Draw a shape on a 3D axes, coloured by per-vertex ``values``."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    v, f = shape.vertices, shape.faces
+    face_values = np.asarray(values)[f].mean(1)
+    rgb = to_rgb(face_values, vmin, vmax, cmap) * _light(shape)[:, None]
+    poly = Poly3DCollection(v[f], facecolors=np.clip(rgb, 0, 1), edgecolors="none", linewidths=0)
+    ax.add_collection3d(poly)
+    centre = 0.5 * (v.min(0) + v.max(0))
+    half = 0.5 * (v.max(0) - v.min(0)).max()
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1), zoom=1.45)
+    ax.view_init(elev=elev, azim=azim)
+    ax.set_axis_off()
+
+
+def plot_singular_values(ax, singular_values, selected=None, stretch=None):
+    """All s_i against i, a line at 1, the stretch (> 1) and shrink (< 1) ends coloured."""
+    s = np.asarray(singular_values)
+    i = np.arange(1, s.size + 1)
+    ax.axhline(1.0, color="0.5", lw=1, ls="--", zorder=0)
+    ax.scatter(i[s >= 1], s[s >= 1], c="tab:red", s=18, label="stretch (s > 1)")
+    ax.scatter(i[s < 1], s[s < 1], c="tab:blue", s=18, label="shrink (s < 1)")
+    ax.plot(i, s, color="0.6", lw=0.8, zorder=0)
+    if selected is not None:
+        ax.scatter([selected + 1], [s[selected]], s=120, facecolors="none", edgecolors="k", lw=1.5, label=f"selected: s_{selected + 1} = {s[selected]:.3f}")
+    ax.set_xlabel("index i")
+    ax.set_ylabel("singular value $s_i$")
+    ax.legend(loc="best", fontsize=8, frameon=False)
+    ax.grid(alpha=0.3)
+
+
+def plot_analysis(analysis, index=0, cmap=DEFAULT_CMAP, elev=15, azim=-60, figsize=(12, 4.2), path=None, dpi=110):
+    """Figure of one indicator on both shapes plus the singular-value plot.
+
+    Parameters
+    ----------
+    analysis : MapAnalysis
+    index : int
+        Which singular vector to show (0 = strongest stretch, -1 = strongest shrink).
+    path : str, optional
+        Save the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    k = analysis.k
+    index = index % k
+    w_n = analysis.target_functions[:, index]
+    w_m = analysis.source_functions[:, index]
+    vmin, vmax = shared_range(w_m, w_n)
+    fig = plt.figure(figsize=figsize)
+    ax_m = fig.add_subplot(1, 3, 1, projection="3d")
+    ax_n = fig.add_subplot(1, 3, 2, projection="3d")
+    ax_s = fig.add_subplot(1, 3, 3)
+    draw_shape(ax_m, analysis.source, w_m, vmin, vmax, cmap, elev, azim)
+    draw_shape(ax_n, analysis.target, w_n, vmin, vmax, cmap, elev, azim)
+    ax_m.set_title(f"source M: $w_{{{index + 1}}}\\circ T$", fontsize=10)
+    ax_n.set_title(f"target N: $w_{{{index + 1}}}$", fontsize=10)
+    plot_singular_values(ax_s, analysis.singular_values, selected=index)
+    ax_s.set_title(f"singular values (k = {k})", fontsize=10)
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
+    fig.colorbar(sm, ax=[ax_m, ax_n], orientation="horizontal", fraction=0.05, pad=0.02, label=f"$w_{{{index + 1}}}$ (shared scale)")
+    if path is not None:
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    return fig
