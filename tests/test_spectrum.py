@@ -133,7 +133,7 @@ def test_hks_measure_weighs_extremities_more():
     mu_hks = mw.vertex_measure(shape, "hks")
     assert mu_hks.sum() == pytest.approx(1.0)
     ratio = mu_hks / mu_area
-    tips = limbs["leg_front_left"] > 0.8
+    tips = np.any([limbs[name] > 0.5 for name in limbs if name != "head"], axis=0)
     torso = np.all([w < 0.01 for w in limbs.values()], axis=0)
-    assert tips.sum() > 5 and torso.sum() > 50
+    assert tips.sum() >= 10 and torso.sum() > 50
     assert ratio[tips].mean() > 1.5 * ratio[torso].mean()
