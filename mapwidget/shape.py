@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import warnings
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -211,6 +212,44 @@ class Shape:
         return int(np.unique(self.component_labels[self.referenced]).size)
 
     @cached_property
+    def solve_layout(self):
+        """How the eigenproblem sees this mesh: duplicates glued, unused vertices out.
+
+        Returns
+        -------
+        SolveLayout
+            ``rep``: (n_vertices,) index of each vertex in the reduced problem
+            (unused vertices point at the nearest used one); ``vertices`` and
+            ``faces`` of the reduced mesh; ``multiplicity``: how many original
+            vertices share each reduced vertex; ``unreferenced``: bool mask.
+            ``identity`` is True when nothing was reduced.
+        """
+        used = np.flatnonzero(self.referenced)
+        pos, first, inverse = np.unique(self.vertices[used], axis=0, return_index=True, return_inverse=True)
+        inverse = inverse.ravel()
+        n_reduced = pos.shape[0]
+        if n_reduced == self.n_vertices:
+            return SolveLayout(np.arange(self.n_vertices), self.vertices, self.faces, np.ones(self.n_vertices, np.int64), ~self.referenced, True)
+        # keep the reduced vertices in original order of first appearance
+        order = np.argsort(first, kind="stable")
+        relabel = np.empty(n_reduced, np.int64)
+        relabel[order] = np.arange(n_reduced)
+        rep = np.full(self.n_vertices, -1, np.int64)
+        rep[used] = relabel[inverse]
+        vertices = pos[order]
+        faces = rep[self.faces]
+        keep = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])
+        faces = faces[keep]
+        unreferenced = ~self.referenced
+        if unreferenced.any():
+            from scipy.spatial import cKDTree
+
+            near = cKDTree(vertices).query(self.vertices[unreferenced])[1]
+            rep[unreferenced] = near
+        multiplicity = np.bincount(rep[used], minlength=n_reduced)
+        return SolveLayout(rep, vertices, faces, multiplicity, unreferenced, False)
+
+    @cached_property
     def stiffness(self):
         """(n, n) sparse csr_matrix: cotangent stiffness, see :func:`mapwidget.geometry.stiffness`."""
         from .geometry import stiffness
@@ -238,6 +277,19 @@ class Shape:
         import trimesh
 
         return trimesh.Trimesh(self.vertices.copy(), self.faces.copy(), process=False)
+
+
+class SolveLayout(NamedTuple):
+    rep: np.ndarray
+    vertices: np.ndarray
+    faces: np.ndarray
+    multiplicity: np.ndarray
+    unreferenced: np.ndarray
+    identity: bool
+
+    @property
+    def n_duplicates(self) -> int:
+        return int((self.multiplicity - 1).sum())
 
 
 def as_shape(obj, role="shape") -> Shape:

@@ -7,6 +7,11 @@ import pytest
 # Progress bars off and a private cache for the whole test run; tests that
 # exercise the cache point MAPWIDGET_CACHE at their own folder.
 os.environ.setdefault("MAPWIDGET_PROGRESS", "off")
+# Module-scoped fixtures run before function-scoped ones, so the session-wide
+# cache folder is set here, at import, never the user's own cache.
+import tempfile
+
+os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 
 
 @pytest.fixture(autouse=True)

@@ -1,0 +1,432 @@
+"""Generalized symmetric eigensolvers for ``W φ = λ F φ`` with diagonal F.
+
+Three solvers, all returning the k smallest pairs, F-orthonormal, with fixed signs:
+
+``"dense"``
+    LAPACK on the full matrix; for small meshes.
+``"eigsh"``
+    ARPACK in shift-invert mode about one shift near 0, as in pyFM, geomfum and
+    most research code. Kept as the reference and fallback.
+``"slicing"`` (default for large meshes)
+    Spectrum slicing: the spectrum is cut into bands, each solved by ARPACK
+    about its own shift for a few dozen pairs. ARPACK's cost is dominated by
+    re-orthogonalising every new Lanczos vector against its whole basis
+    (memory-bound, quadratic in the basis size), so many small bands are much
+    cheaper than one large one; the sparse factorisations are cheap by
+    comparison. See :func:`slicing_eigenpairs` for why no pair at a band edge
+    is lost or counted twice.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as sla
+
+__all__ = ["solve_eigenproblem", "slicing_eigenpairs", "SOLVERS", "sign_flips", "fix_signs", "mass_orthonormalize"]
+
+SOLVERS = ("auto", "dense", "eigsh", "slicing")
+DENSE_MAX = 2500
+#: Pairs asked of ARPACK per band in the slicing solver.
+BAND_SIZE = 50
+
+
+def sign_flips(vectors):
+    """(m,) array of ±1 that makes each column's largest-magnitude entry positive.
+
+    Ties are broken towards the lowest row index, so the result is
+    deterministic for a given input.
+    """
+    idx = np.argmax(np.abs(vectors), axis=0)
+    signs = np.sign(vectors[idx, np.arange(vectors.shape[1])])
+    signs[signs == 0] = 1.0
+    return signs
+
+
+def fix_signs(vectors):
+    """``vectors`` with each column's largest-magnitude entry made positive."""
+    return vectors * sign_flips(vectors)
+
+
+def mass_orthonormalize(vecs, mass):
+    """Cholesky-QR in the ``diag(mass)`` inner product (one pass; vecs nearly orthonormal)."""
+    G = vecs.T @ (mass[:, None] * vecs)
+    L = np.linalg.cholesky(0.5 * (G + G.T))
+    return la.solve_triangular(L, vecs.T, lower=True).T
+
+
+def resolve_solver(n, k, solver="auto"):
+    """The concrete solver that ``solver`` names for k pairs of an n x n problem."""
+    if solver not in SOLVERS:
+        raise ValueError(f"unknown solver {solver!r}; use one of {', '.join(SOLVERS)}")
+    if solver == "auto":
+        return "dense" if n <= DENSE_MAX or k >= n - 1 else "slicing"
+    return solver
+
+
+def max_k(n, solver):
+    """The most eigenpairs a solver can return for an n x n problem."""
+    return n if solver == "dense" else n - 1
+
+
+def _start_vector(n):
+    # a fixed start vector makes ARPACK deterministic
+    return np.ones(n) + 1e-3 * np.cos(np.arange(n))
+
+
+def _factor(W, mass, sigma):
+    """LU of ``W − σF`` and, when it pivoted on the diagonal, the count of λ < σ.
+
+    With symmetric ordering and diagonal pivots the factorisation is an
+    LDLᵀ in disguise, so by Sylvester's law of inertia the negative diagonal
+    entries of U count the eigenvalues below σ. That count is what lets the
+    slicing solver prove that no eigenpair was missed.
+    """
+    n = W.shape[0]
+    for attempt in range(3):
+        A = (W - sigma * sp.diags(mass)).tocsc()
+        try:
+            lu = sla.splu(A, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True, "DiagPivotThresh": 0.0})
+            below = int(np.count_nonzero(lu.U.diagonal() < 0)) if np.array_equal(lu.perm_r, lu.perm_c) else None
+            break
+        except RuntimeError:  # a zero pivot: σ is (numerically) an eigenvalue; nudge it
+            sigma = sigma - 1e-7 * (abs(sigma) + 1.0 / mass.sum())
+    else:
+        lu = sla.splu(A, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+        below = None
+    op = sla.LinearOperator((n, n), matvec=lu.solve, matmat=lu.solve, dtype=np.float64)
+    return op, sigma, below
+
+
+def residuals(W, mass, vals, vecs):
+    """``‖Wφ − λFφ‖ / (‖Fφ‖ max(1, |λ|))`` for each pair, ``(k,)`` ndarray."""
+    fphi = mass[:, None] * vecs
+    r = W @ vecs - fphi * vals
+    return np.linalg.norm(r, axis=0) / (np.linalg.norm(fphi, axis=0) * np.maximum(1.0, np.abs(vals)))
+
+
+#: Largest residual accepted from one ARPACK band before its shift is moved.
+BAND_RESIDUAL = 1e-9
+
+
+def _eigsh_band(W, mass, k, sigma, tol=0.0, deflate=None):
+    """The k eigenpairs nearest σ, optionally in the F-complement of ``deflate``.
+
+    A shift that falls on an eigenvalue makes the factorisation nearly
+    singular and ARPACK's answers unreliable, so the residuals are checked
+    and the shift is moved off by a fraction of the spacing when they are poor.
+    """
+    n = W.shape[0]
+    for attempt in range(4):
+        opinv, sigma, below = _factor(W, mass, sigma)
+        v0 = _start_vector(n)
+        if deflate is not None and deflate.shape[1]:
+            X = deflate
+            MX = mass[:, None] * X
+            solve = opinv.matvec
+
+            def apply(y, X=X, MX=MX, solve=solve):
+                z = solve(y)
+                return z - X @ (MX.T @ z)
+
+            opinv = sla.LinearOperator((n, n), matvec=apply, dtype=np.float64)
+            v0 = v0 - X @ (MX.T @ v0)
+        try:
+            vals, vecs = sla.eigsh(W, k=k, M=sp.diags(mass), sigma=sigma, which="LM", OPinv=opinv, v0=v0, tol=tol)
+        except sla.ArpackNoConvergence as exc:
+            raise RuntimeError(
+                f"ARPACK did not converge for {k} pairs near {sigma:.4g} on a problem of size {n}; "
+                "try solver='dense' for small meshes or a smaller k"
+            ) from exc
+        order = np.argsort(vals)
+        vals, vecs = vals[order], vecs[:, order]
+        if residuals(W, mass, vals, vecs).max() <= BAND_RESIDUAL:
+            break
+        spacing = np.ptp(vals) / max(k - 1, 1) or 1e-3 * (abs(sigma) + 1.0)
+        sigma = sigma + (0.31 + 0.17 * attempt) * spacing
+    else:
+        raise RuntimeError(f"ARPACK gave inaccurate pairs near {sigma:.4g} even after moving the shift; use solver='eigsh'")
+    return vals, vecs, sigma, below
+
+
+def _cut_in_gap(vals, lower, upper, rel=1e-7):
+    """The highest point of (lower, upper) that lies in a gap of ``vals``.
+
+    ``vals`` must hold every eigenvalue in (lower, upper). Gaps are taken
+    between consecutive eigenvalues and the two ends; only gaps wider than
+    ``rel`` times the scale count, so no eigenvalue lies within solver accuracy
+    of the cut. Returns None if there is no such gap.
+    """
+    inside = vals[(vals > lower) & (vals < upper)]
+    points = np.concatenate([[lower], inside, [upper]])
+    gaps = np.diff(points)
+    ok = np.flatnonzero(gaps > rel * max(abs(upper), abs(lower), 1e-300))
+    if ok.size == 0:
+        return None
+    j = ok[-1]
+    return 0.5 * (points[j] + points[j + 1])
+
+
+class _Band:
+    """One ARPACK solve about a shift; ``(lo, hi)`` is the interval it has completely."""
+
+    def __init__(self, vals, vecs, sigma, below, scale):
+        self.vals, self.vecs, self.sigma, self.below = vals, vecs, sigma, below
+        self.radius = np.abs(vals - sigma).max()
+        # the farthest value (and anything within round-off of it) may miss a
+        # degenerate partner, so the complete interval stops just short of it
+        tol = 1e-9 * max(abs(sigma) + self.radius, scale)
+        self.lo, self.hi = sigma - self.radius + tol, sigma + self.radius - tol
+
+    @property
+    def density(self):
+        return (self.vals.size - 1) / max(self.vals[-1] - self.vals[0], 1e-300)
+
+
+def _band_job(W, mass, band, sigma):
+    return _eigsh_band(W, mass, band, sigma)
+
+
+def _solve_bands(W, mass, band, sigmas, n_jobs, scale):
+    if len(sigmas) == 1 or n_jobs == 1:
+        out = [_band_job(W, mass, band, s) for s in sigmas]
+    else:
+        from joblib import Parallel, delayed
+
+        out = Parallel(n_jobs=n_jobs)(delayed(_band_job)(W, mass, band, s) for s in sigmas)
+    return [_Band(v, x, s, b, scale) for v, x, s, b in out]
+
+
+def default_jobs():
+    import os
+
+    return max(1, min(2, os.cpu_count() or 1))
+
+
+def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
+    """The k smallest pairs of ``W φ = λ diag(mass) φ``, band by band.
+
+    Each band asks ARPACK for the ``band`` eigenvalues nearest a shift σ. Those
+    returned are exactly the eigenvalues within distance r of σ (r = the
+    farthest one returned), so the open interval ``(σ − r, σ + r)`` is complete;
+    the farthest value and anything within round-off of it are left out,
+    since a degenerate partner may be missing. Consecutive bands overlap; the
+    boundary between two bands is placed in a gap of the spectrum wider than
+    the solver's accuracy, inside both bands' complete intervals, and each band
+    contributes only the eigenvalues on its side of the boundary, so no pair
+    is lost or counted twice. Where two planned bands fail to overlap (the
+    density of the spectrum was misjudged), a band is inserted between them.
+
+    The first band sits at the bottom of the spectrum; its density (Weyl's law
+    makes it nearly constant) places the others, which are solved in parallel
+    with joblib.
+
+    Parameters
+    ----------
+    W : (n, n) sparse matrix, symmetric positive semi-definite
+    mass : (n,) ndarray, positive
+    k : int
+    band : int
+        Pairs per ARPACK call.
+    n_jobs : int, optional
+        Bands solved at once; default ``min(2, cpu_count)``.
+    progress : tqdm-like, optional
+        Its total is raised by k and updated as pairs are accepted.
+
+    Returns
+    -------
+    eigenvalues : (k,) ndarray
+    eigenvectors : (n, k) ndarray
+    """
+    n = W.shape[0]
+    scale = 1.0 / float(mass.sum())  # eigenvalues scale as 1 / area
+    n_jobs = default_jobs() if n_jobs is None else int(n_jobs)
+    if progress is not None:
+        progress.total = (progress.total or 0) + k
+        progress.refresh()
+    band = int(min(max(band, 10), n - 1))
+    if k <= band:
+        vals, vecs, _, _ = _eigsh_band(W, mass, k, -0.01 * scale)
+        if progress is not None:
+            progress.update(k)
+        return vals, vecs
+
+    # The bottom band, and beside it (for the second worker) a band placed by
+    # Weyl's law, λ_i ≈ 4π i / area; a misplaced guess is repaired below.
+    # The bottom band's shift sits inside it rather than below 0: a shift next
+    # to the eigenvalue 0 slows ARPACK down, and the band still reaches below 0.
+    first = [4.0 * np.pi * 0.25 * band * scale]
+    if n_jobs > 1:
+        first.append(4.0 * np.pi * 1.3 * band * scale)
+    bands = _solve_bands(W, mass, band, first, n_jobs, scale)
+    found = _Accepted()
+    boundary = -np.inf  # every eigenvalue below it has been accepted
+    checkpoints = []  # (σ, number of eigenvalues below σ, band) from each factorisation
+    i = 0
+    final = None
+    for _ in range(4 * (k // band) + 40):  # bounded: each pass accepts pairs or adds a band
+        cur = bands[i]
+        if cur.below is not None and np.abs(cur.vals - cur.sigma).min() > 1e-6 * max(abs(cur.sigma), scale):
+            # a count taken right at an eigenvalue is ambiguous; only clear ones are checks
+            checkpoints.append((cur.sigma, cur.below, cur))
+        inside = (cur.vals > boundary) & (cur.vals < cur.hi)
+        if found.count + inside.sum() >= k:
+            take = np.flatnonzero(inside)[: k - found.count]
+            found.add(cur.vals[take], cur.vecs[:, take])
+            final = cur
+            break
+        if i + 1 == len(bands):
+            # plan the remaining bands from this one's density, overlapping by 15 %
+            remaining = k - found.count - int(inside.sum())
+            n_new = max(1, int(np.ceil(remaining / (0.85 * band))))
+            if n_new > n_jobs:
+                # whole rounds of n_jobs bands, each band a little larger
+                n_new = n_jobs * (n_new // n_jobs)
+            size = min(max(band, int(np.ceil(remaining / (0.85 * n_new)))), n - 1)
+            radius = 0.5 * size / cur.density
+            start = cur.hi + 0.85 * radius
+            sigmas = [start + 1.7 * radius * j for j in range(n_new)]
+            bands += _solve_bands(W, mass, size, sigmas, n_jobs, scale)
+        nxt = bands[i + 1]
+        cut = _cut_in_gap(cur.vals, max(boundary, nxt.lo), cur.hi) if nxt.lo < cur.hi else None
+        if cut is None:
+            if nxt.lo < cur.hi:
+                # they overlap but a cluster fills the overlap: a wider band across it
+                wide = min(2 * max(cur.vals.size, nxt.vals.size), n - 1)
+                bands.insert(i + 1, _solve_bands(W, mass, wide, [cur.hi + 0.13 * cur.radius], 1, scale)[0])
+            else:
+                # a gap between the bands: one more band where they should meet
+                bands.insert(i + 1, _solve_bands(W, mass, band, [0.5 * (cur.hi + nxt.lo)], 1, scale)[0])
+            continue
+        take = np.flatnonzero((cur.vals > boundary) & (cur.vals < cut))
+        found.add(cur.vals[take], cur.vecs[:, take])
+        if progress is not None:
+            progress.update(take.size)
+        boundary = cut
+        _verify(W, mass, found, [c for c in checkpoints if c[0] < boundary], band)
+        checkpoints = [c for c in checkpoints if c[0] >= boundary]
+        bands[i] = None  # free the band's vectors
+        i += 1
+    else:
+        raise RuntimeError("spectrum slicing did not cover the requested eigenpairs; use solver='eigsh'")
+    # the last eigenvalues: count below a point just above λ_k
+    last = found.vals().max()
+    above = final.vals[final.vals > last]
+    stop = 0.5 * (last + above[0]) if above.size and above[0] < final.hi else None
+    if stop is not None and above[0] - last > 1e-7 * abs(last):
+        _, _, below = _factor(W, mass, stop)
+        if below is not None:
+            _verify(W, mass, found, [(stop, below, final)], band, extra=above[above < stop])
+    checkpoints = [c for c in checkpoints if c[0] < last]
+    _verify(W, mass, found, checkpoints, band)
+    if progress is not None:
+        progress.update(k - progress.n)
+    vals, vecs = found.sorted()
+    return vals[:k], vecs[:, :k]
+
+
+class _Accepted:
+    """Eigenpairs accepted so far, in the order found."""
+
+    def __init__(self):
+        self._vals, self._vecs = [], []
+
+    def add(self, vals, vecs):
+        self._vals.append(vals)
+        self._vecs.append(vecs)
+
+    @property
+    def count(self):
+        return sum(v.size for v in self._vals)
+
+    def vals(self):
+        return np.concatenate(self._vals)
+
+    def sorted(self):
+        vals = np.concatenate(self._vals)
+        vecs = np.concatenate(self._vecs, axis=1)
+        order = np.argsort(vals, kind="stable")
+        return vals[order], vecs[:, order]
+
+
+def _verify(W, mass, found, checkpoints, band, extra=()):
+    """Check the inertia counts; recover pairs that ARPACK missed.
+
+    A single-vector Krylov method can miss copies of an exactly repeated
+    eigenvalue (a symmetric mesh). If fewer pairs than the count lie below a
+    checkpoint σ, the band about σ is solved again in the F-complement of the
+    pairs it already has, which brings the missing copies forward.
+    """
+    extra = np.asarray(extra)
+    for sigma, below, bnd in checkpoints:
+        for attempt in range(4):
+            vals = found.vals()
+            have = int(np.count_nonzero(vals < sigma)) + int(np.count_nonzero(extra < sigma))
+            if have == below:
+                break
+            if have > below:
+                raise RuntimeError(f"spectrum slicing found {have} eigenvalues below {sigma:.6g} but the inertia count is {below}")
+            _, vecs = found.sorted()
+            near = (np.sort(vals) > bnd.lo) & (np.sort(vals) < bnd.hi)
+            new_vals, new_vecs, _, _ = _eigsh_band(W, mass, min(band, W.shape[0] - 1 - int(near.sum())), sigma, deflate=vecs[:, near])
+            keep = (new_vals > bnd.lo) & (new_vals < min(bnd.hi, vals.max()))
+            if not keep.any():
+                break
+            found.add(new_vals[keep], new_vecs[:, keep])
+        else:
+            pass
+        vals = found.vals()
+        have = int(np.count_nonzero(vals < sigma)) + int(np.count_nonzero(extra < sigma))
+        if have != below:
+            raise RuntimeError(
+                f"spectrum slicing could not account for all eigenvalues below {sigma:.6g} "
+                f"({have} found, {below} by inertia); use solver='eigsh' or 'dense'"
+            )
+
+
+def solve_eigenproblem(W, mass, k, solver="auto", sigma=None, progress=None):
+    """The k smallest pairs of ``W φ = λ diag(mass) φ``.
+
+    Parameters
+    ----------
+    W : (n, n) sparse matrix
+        Symmetric positive semi-definite.
+    mass : (n,) ndarray
+        Positive.
+    k : int
+    solver : {"auto", "dense", "eigsh", "slicing"}
+        ``"auto"`` takes dense for small problems and slicing otherwise.
+    sigma : float, optional
+        Shift for eigsh; default ``-0.01 / sum(mass)`` (it scales with the
+        eigenvalues, which scale as 1 / area).
+    progress : tqdm-like, optional
+
+    Returns
+    -------
+    eigenvalues : (k,) ndarray
+    eigenvectors : (n, k) ndarray, F-orthonormal, signs fixed
+    solver : str, the solver actually used
+    """
+    n = W.shape[0]
+    solver = resolve_solver(n, k, solver)
+    if k > max_k(n, solver):
+        raise ValueError(
+            f"k={k} eigenpairs were asked for, but a mesh with {n} vertices has at most "
+            f"{max_k(n, solver)} with solver {solver!r}; use k <= {max_k(n, solver)}"
+        )
+    if solver == "dense":
+        if n > 20000:
+            raise ValueError(f"solver 'dense' needs an n x n matrix; n={n} is too large, use 'slicing'")
+        d = 1.0 / np.sqrt(mass)
+        A = W.toarray() * d[:, None] * d[None, :]
+        A = 0.5 * (A + A.T)
+        vals, vecs = la.eigh(A, subset_by_index=[0, k - 1], driver="evr")
+        vecs = vecs * d[:, None]
+    elif solver == "eigsh":
+        vals, vecs, _, _ = _eigsh_band(W, mass, k, -0.01 / float(mass.sum()) if sigma is None else sigma)
+        vecs = mass_orthonormalize(vecs, mass)
+    else:
+        vals, vecs = slicing_eigenpairs(W, mass, k, progress=progress)
+        vecs = mass_orthonormalize(vecs, mass)
+    return vals, fix_signs(vecs), solver

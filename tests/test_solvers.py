@@ -1,0 +1,103 @@
+"""The slicing eigensolver agrees with ARPACK and never loses or repeats a pair."""
+
+import numpy as np
+import pytest
+
+import mapwidget as mw
+from mapwidget import datasets, solvers
+from conftest import grid
+
+
+def _problem(shape):
+    return shape.stiffness, shape.voronoi_mass / shape.voronoi_mass.sum()
+
+
+def _two_spheres():
+    s = datasets.icosphere(3)
+    v = np.concatenate([s.vertices, 0.7 * s.vertices + [3, 0, 0]])
+    return mw.Shape(v, np.concatenate([s.faces, s.faces + s.n_vertices]))
+
+
+def _reference(W, m, k):
+    vals, vecs, _ = solvers.solve_eigenproblem(W, m, k, solver="dense")
+    return vals, vecs
+
+
+def _same_subspaces(vals, a, b, m, k_check):
+    """Principal angles between span(a[:, :j]) and span(b[:, :j]) at a cut j in a gap."""
+    gaps = np.diff(vals[: k_check + 1])
+    j = int(np.flatnonzero(gaps > 1e-6 * vals[k_check])[-1]) + 1
+    P = a[:, :j].T @ (m[:, None] * b[:, :j])
+    return np.linalg.svd(P, compute_uv=False)
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: datasets.icosphere(4),  # highly degenerate spectrum
+        lambda: mw.Shape(*grid(40, 30, (1.0, 0.75))),  # boundary
+        _two_spheres,  # two components: eigenvalue 0 twice
+        lambda: datasets.creature(3)[0],
+    ],
+    ids=["sphere", "boundary", "two-components", "creature"],
+)
+def test_slicing_matches_dense(make):
+    shape = make()
+    W, m = _problem(shape)
+    k = 90
+    ref_vals, ref_vecs = _reference(W, m, k)
+    vals, vecs = solvers.slicing_eigenpairs(W, m, k, band=12, n_jobs=1)
+    np.testing.assert_allclose(vals, ref_vals, rtol=1e-8, atol=1e-8 * ref_vals[-1])
+    vecs = solvers.mass_orthonormalize(vecs, m)
+    sv = _same_subspaces(ref_vals, ref_vecs, vecs, m, k - 1)
+    np.testing.assert_allclose(sv, 1.0, atol=1e-8)
+
+
+def test_slicing_on_sphere_counts_each_shell_exactly():
+    # l(l+1) shells of multiplicity 2l+1: a lost or repeated pair at a band edge
+    # changes a shell's size
+    shape = datasets.icosphere(4)
+    W, m = _problem(shape)
+    vals, _ = solvers.slicing_eigenpairs(W, m, 100, band=10, n_jobs=1)
+    l = np.rint(0.5 * (-1 + np.sqrt(1 + 4 * vals / (4 * np.pi)))).astype(int)
+    counts = np.bincount(l)
+    np.testing.assert_array_equal(counts[:9], 2 * np.arange(9) + 1)  # shells 0..8 hold 81 pairs
+    assert np.all(np.diff(vals) >= -1e-9)
+
+
+def test_slicing_in_parallel_matches_sequential():
+    shape = datasets.creature(3)[0]
+    W, m = _problem(shape)
+    a, _ = solvers.slicing_eigenpairs(W, m, 80, band=15, n_jobs=1)
+    b, _ = solvers.slicing_eigenpairs(W, m, 80, band=15, n_jobs=2)
+    np.testing.assert_allclose(a, b, rtol=1e-10)
+
+
+def test_slicing_on_tiny_lion_matches_eigsh(tiny_lions):
+    lion = tiny_lions[0]
+    W, m = _problem(lion)
+    e_vals, e_vecs, _, _ = solvers._eigsh_band(W, m, 120, -0.01)
+    vals, vecs = solvers.slicing_eigenpairs(W, m, 120, band=30, n_jobs=1)
+    np.testing.assert_allclose(vals, e_vals, rtol=1e-8, atol=1e-10)
+    sv = _same_subspaces(e_vals, solvers.mass_orthonormalize(e_vecs, m), solvers.mass_orthonormalize(vecs, m), m, 119)
+    np.testing.assert_allclose(sv, 1.0, atol=1e-8)
+
+
+def test_residuals_are_small_and_reported():
+    shape = datasets.creature(3)[0]
+    b = mw.laplace_basis(shape, 60, solver="slicing", cache=False)
+    assert b.solver == "slicing"
+    assert b.residuals(shape.stiffness).max() < 1e-8
+    assert b.orthonormality_error() < 1e-8
+
+
+def test_inertia_count_of_factorisation():
+    shape = datasets.icosphere(3)
+    W, m = _problem(shape)
+    vals, _ = _reference(W, m, 40)
+    gaps = np.flatnonzero(np.diff(vals) > 1e-3 * vals[-1])
+    assert gaps.size >= 3
+    for j in gaps[[1, -1]]:
+        sigma = 0.5 * (vals[j] + vals[j + 1])
+        _, _, below = solvers._factor(W, m, sigma)
+        assert below == int(np.sum(vals < sigma))
