@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["cache_dir", "make_key", "load", "store", "CacheWarning", "clear"]
+__all__ = ["cache_dir", "make_key", "load", "load_at_least", "store", "CacheWarning", "clear"]
 
 _OFF = {"off", "0", "false", "no", "none", ""}
 
@@ -118,6 +118,23 @@ def store(key, arrays, folder=None):
         warnings.warn(f"could not write cache entry in {folder}: {exc}", CacheWarning, stacklevel=3)
         return None
     return _path(key, folder)
+
+
+def load_at_least(family, k, folder=None):
+    """The smallest entry ``f"{family}-{k2}"`` with ``k2 >= k``, as (k2, arrays), or None."""
+    folder = cache_dir() if folder is None else Path(folder)
+    if folder is None or not folder.exists():
+        return None
+    sizes = []
+    for p in folder.glob(f"{family}-*.npz"):
+        tail = p.stem[len(family) + 1 :]
+        if tail.isdigit() and int(tail) >= k:
+            sizes.append(int(tail))
+    for k2 in sorted(sizes):
+        arrays = load(f"{family}-{k2}", folder)
+        if arrays is not None:
+            return k2, arrays
+    return None
 
 
 def clear(folder=None) -> int:

@@ -31,25 +31,25 @@ def _as_index_array(values, what, fix):
     """Integer array from ints or integral floats; reject NaN and fractions."""
     arr = np.asarray(values)
     if arr.dtype == object:
-        raise ValueError(f"{what} must be numeric, got an object array; {fix}")
+        raise ValueError(f"{what} must hold integer indices, got an object array ({fix})")
     if arr.dtype.kind == "b":
-        raise ValueError(f"{what} must hold integer indices, got booleans; {fix}")
+        raise ValueError(f"{what} must hold integer indices, got booleans ({fix})")
     if arr.dtype.kind == "f":
         if not np.all(np.isfinite(arr)):
             bad = np.flatnonzero(~np.isfinite(arr.ravel()))[0]
             raise ValueError(
-                f"{what} has a non-finite entry (NaN or inf) at position {bad}; {fix}"
+                f"{what} has a non-finite entry (NaN or inf) at position {bad} ({fix})"
             )
         rounded = np.rint(arr)
         if not np.array_equal(rounded, arr):
             bad = np.flatnonzero((rounded != arr).ravel())[0]
             raise ValueError(
-                f"{what} has a non-integer entry {arr.ravel()[bad]!r} at position "
-                f"{bad}; indices must be whole numbers. {fix}"
+                f"{what} has a non-integer entry {float(arr.ravel()[bad])} at position "
+                f"{bad}; indices must be whole numbers ({fix})"
             )
         arr = rounded
     elif arr.dtype.kind not in "iu":
-        raise ValueError(f"{what} must hold integer indices, got dtype {arr.dtype}; {fix}")
+        raise ValueError(f"{what} must hold integer indices, got dtype {arr.dtype} ({fix})")
     return arr.astype(np.int64)
 
 

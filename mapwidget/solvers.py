@@ -7,7 +7,7 @@ Three solvers, all returning the k smallest pairs, F-orthonormal, with fixed sig
 ``"eigsh"``
     ARPACK in shift-invert mode about one shift near 0, as in pyFM, geomfum and
     most research code. Kept as the reference and fallback.
-``"slicing"`` (default for large meshes)
+``"slicing"`` (default for large meshes and k > 128)
     Spectrum slicing: the spectrum is cut into bands, each solved by ARPACK
     about its own shift for a few dozen pairs. ARPACK's cost is dominated by
     re-orthogonalising every new Lanczos vector against its whole basis
@@ -30,6 +30,8 @@ SOLVERS = ("auto", "dense", "eigsh", "slicing")
 DENSE_MAX = 2500
 #: Pairs asked of ARPACK per band in the slicing solver.
 BAND_SIZE = 50
+#: ``"auto"`` uses slicing from this many pairs on.
+SLICING_MIN_K = 128
 
 
 def sign_flips(vectors):
@@ -61,7 +63,11 @@ def resolve_solver(n, k, solver="auto"):
     if solver not in SOLVERS:
         raise ValueError(f"unknown solver {solver!r}; use one of {', '.join(SOLVERS)}")
     if solver == "auto":
-        return "dense" if n <= DENSE_MAX or k >= n - 1 else "slicing"
+        if n <= DENSE_MAX or k >= n - 1:
+            return "dense"
+        # below a few bands, slicing's extra factorisations and worker start-up
+        # cost more than ARPACK's re-orthogonalisation (benchmarks/README.md)
+        return "eigsh" if k <= SLICING_MIN_K else "slicing"
     return solver
 
 

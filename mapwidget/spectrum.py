@@ -132,11 +132,16 @@ def laplace_basis(shape, k, measure="area", normalize=True, solver="auto", cache
             f"vertices in faces, so at most k={limit} (solver {solver!r})"
         )
 
-    key = _cache.make_key("basis", CACHE_VERSION, shape.fingerprint, mu, k, solver)
+    # One cache family per (mesh, measure, solver); a cached basis with more
+    # pairs serves a smaller k by truncation (the HKS measure, for instance,
+    # needs 100 area pairs of a shape whose 300 are usually there already).
+    family = _cache.make_key("basis", CACHE_VERSION, shape.fingerprint, mu, solver)
+    key = f"{family}-{k}"
     if cache:
-        hit = _cache.load(key)
+        hit = _cache.load_at_least(family, k)
         if hit is not None:
-            return LaplaceBasis(hit["eigenvalues"], hit["eigenvectors"], hit["mass"], str(hit["solver"]), {"cached": True})
+            _, arr = hit
+            return LaplaceBasis(arr["eigenvalues"][:k], np.ascontiguousarray(arr["eigenvectors"][:, :k]), arr["mass"], str(arr["solver"]), {"cached": True})
 
     label = shape.name or "shape"
     with progress_bar(2, f"eigenbasis {label} (k={k})", progress) as bar:
@@ -148,11 +153,20 @@ def laplace_basis(shape, k, measure="area", normalize=True, solver="auto", cache
             W = stiffness(layout.vertices, layout.faces)
             used = ~layout.unreferenced
             mu_solve = np.bincount(layout.rep[used], weights=mu[used], minlength=n_solve)
+        zero = mu_solve <= 0
+        if zero.any():
+            # vertices whose faces all have zero area: a negligible mass keeps F
+            # invertible and sends their modes to the top of the spectrum
+            mu_solve = mu_solve.copy()
+            mu_solve[zero] = UNREFERENCED_MASS * mu_solve[~zero].mean()
+            warnings.warn(f"{shape!r}: {int(zero.sum())} vertices have zero area (only degenerate faces); they get a negligible mass", MeshWarning, stacklevel=2)
         bar.update(1)
         vals, vecs, used_solver = solve_eigenproblem(W, mu_solve, k, solver=solver, progress=bar)
         bar.update(1)
     if not layout.identity:
         vecs, mu = _expand(shape, layout, vecs, mu_solve)
+    else:
+        mu = mu_solve
     basis = LaplaceBasis(vals, np.ascontiguousarray(vecs), mu, used_solver, {"cached": False})
     if cache:
         _cache.store(key, {"eigenvalues": vals, "eigenvectors": basis.eigenvectors, "mass": mu, "solver": np.array(used_solver)})

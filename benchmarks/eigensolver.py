@@ -1,0 +1,121 @@
+"""Eigensolver benchmark: mapwidget's default solver against the field's baseline.
+
+Baseline: ``scipy.sparse.linalg.eigsh(W, k, M=F, sigma=-0.01)``, as in pyFM and
+geomfum. Both solve the same problem (cotangent stiffness, Voronoi mass
+normalised to total area 1) on the same mesh in this one run; each solve runs
+in its own subprocess so that its peak memory is its own.
+
+    python benchmarks/eigensolver.py                # david 52k and cat 28k, k = 100 and 300
+    python benchmarks/eigensolver.py --mesh david0 --k 300
+
+Needs the real meshes: MAPWIDGET_DATA (default ../shared/data).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+
+
+def _data_dir():
+    return Path(os.environ.get("MAPWIDGET_DATA", HERE.parent.parent / "shared" / "data"))
+
+
+def _problem(mesh):
+    import mapwidget as mw
+
+    shape = mw.load_shape(_data_dir() / "large" / f"{mesh}.off")
+    mass = shape.voronoi_mass / shape.voronoi_mass.sum()
+    return shape.stiffness, mass
+
+
+def _peak_mb():
+    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    return (own + kids) / 1024.0  # ru_maxrss is in KiB on Linux
+
+
+def run_one(solver, mesh, k, out):
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as sla
+
+    from mapwidget import solvers
+
+    W, mass = _problem(mesh)
+    before = _peak_mb()
+    t0 = time.perf_counter()
+    if solver == "baseline":
+        vals, vecs = sla.eigsh(W, k=k, M=sp.diags(mass), sigma=-0.01)
+        order = np.argsort(vals)
+        vals, vecs = vals[order], vecs[:, order]
+    else:
+        vals, vecs, used = solvers.solve_eigenproblem(W, mass, k, solver=solver)
+    seconds = time.perf_counter() - t0
+    res = solvers.residuals(W, mass, vals, vecs)
+    G = vecs.T @ (mass[:, None] * vecs)
+    np.save(out, vals)
+    print(json.dumps({
+        "seconds": seconds,
+        "max_residual": float(res.max()),
+        "orthonormality": float(np.abs(G - np.eye(k)).max()),
+        "peak_mb": _peak_mb(),
+        "peak_mb_before_solve": before,
+    }))
+
+
+def compare(mesh, k, solver="auto"):
+    import tempfile
+
+    results = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in ("baseline", solver):
+            out = Path(tmp) / f"{name}.npy"
+            cmd = [sys.executable, __file__, "--one", name, "--mesh", mesh, "--k", str(k), "--out", str(out)]
+            line = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.strip().splitlines()[-1]
+            results[name] = json.loads(line)
+            results[name]["vals"] = np.load(out)
+    b, p = results["baseline"], results[solver]
+    ref = b["vals"]
+    rel = np.abs(p["vals"] - ref) / np.maximum(np.abs(ref), 1e-12 * np.abs(ref).max())
+    rel[0] = abs(p["vals"][0] - ref[0]) / abs(ref).max()  # λ_0 = 0: compare on the spectrum's scale
+    print(
+        f"{mesh:8s} k={k:4d} | baseline eigsh {b['seconds']:7.2f} s | mapwidget {p['seconds']:7.2f} s | "
+        f"ratio {b['seconds'] / p['seconds']:5.2f} | max rel eigenvalue diff {rel.max():.1e} | "
+        f"residual base {b['max_residual']:.1e} ours {p['max_residual']:.1e} | "
+        f"F-orthonormality ours {p['orthonormality']:.1e} | peak MB base {b['peak_mb']:.0f} ours {p['peak_mb']:.0f}",
+        flush=True,
+    )
+    return b["seconds"] / p["seconds"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--mesh", action="append", help="david0, cat0 (repeatable)")
+    ap.add_argument("--k", type=int, action="append", help="number of eigenpairs (repeatable)")
+    ap.add_argument("--solver", default="auto", help="mapwidget solver to compare (default: auto)")
+    ap.add_argument("--one", help=argparse.SUPPRESS)
+    ap.add_argument("--out", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.one:
+        run_one(args.one, args.mesh[0], args.k[0], args.out)
+        return
+    meshes = args.mesh or ["david0", "cat0"]
+    ks = args.k or [100, 300]
+    print(f"# {time.strftime('%Y-%m-%d')} on {os.cpu_count()} cores; ratio = baseline seconds / mapwidget seconds")
+    for mesh in meshes:
+        for k in ks:
+            compare(mesh, k, args.solver)
+
+
+if __name__ == "__main__":
+    main()

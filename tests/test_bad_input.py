@@ -1,0 +1,302 @@
+"""Every bad input gets a clear error (or the documented correct behaviour)."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import mapwidget as mw
+from mapwidget import datasets
+from conftest import grid
+
+
+@pytest.fixture(scope="module")
+def pair():
+    s = datasets.icosphere(2)  # 162 vertices
+    t = mw.Shape(s.vertices * 1.1, s.faces)
+    return s, t
+
+
+# -- maps ----------------------------------------------------------------------
+def test_map_wrong_length_names_counts_and_direction():
+    with pytest.raises(ValueError, match=r"map has 4999 entries but the source shape has 5000 vertices"):
+        mw.check_map(np.zeros(4999, int), 5000, 6000)
+    with pytest.raises(ValueError, match="other direction"):
+        mw.check_map(np.zeros(6000, int), 5000, 6000)
+
+
+def test_map_out_of_range_suggests_base_1():
+    t = np.arange(1, 11)  # 1-based identity of 10 vertices
+    with pytest.raises(ValueError, match=r"index 10 at source vertex 9.*base=1"):
+        mw.check_map(t, 10, 10)
+    with pytest.raises(ValueError, match=r"index 50 at source vertex 2") as e:
+        mw.check_map([0, 1, 50, 3], 4, 10)
+    assert "base=1" not in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "bad, fragment",
+    [
+        ([0, -1, 2], "negative index -1 at source vertex 1"),
+        ([0, 1.5, 2], "non-integer entry 1.5 at position 1"),
+        ([0, np.nan, 2], "non-finite entry"),
+        ([], "is empty"),
+        (["a", "b", "c"], "integer indices"),
+        ([True, False, True], "booleans"),
+    ],
+)
+def test_map_bad_entries(bad, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        mw.check_map(np.array(bad), 3, 5)
+
+
+def test_map_integral_floats_accepted():
+    np.testing.assert_array_equal(mw.check_map(np.array([2.0, 0.0, 1.0]), 3, 3), [2, 0, 1])
+
+
+def test_map_hitting_few_targets_warns_about_shrink_end(pair):
+    s, t = pair
+    with pytest.warns(mw.MapWarning, match="shrink end"):
+        a = mw.analyze_map(s, t, np.zeros(s.n_vertices, int), k=5)
+    assert a.singular_values[-1] < 1e-6  # a non-surjective map: a singular value near 0
+
+
+def test_analyze_map_rejects_bad_map_before_any_solve(pair):
+    s, t = pair
+    with pytest.raises(ValueError, match="161 entries but the source shape has 162"):
+        mw.analyze_map(s, t, np.arange(161), k=5)
+
+
+# -- meshes --------------------------------------------------------------------
+def test_nan_vertices():
+    v, f = grid(4, 4)
+    v[5, 1] = np.nan
+    with pytest.raises(ValueError, match=r"1 vertices have NaN or infinite coordinates \(first at vertex 5\)"):
+        mw.Shape(v, f)
+    v[5, 1] = np.inf
+    with pytest.raises(ValueError, match="NaN or infinite"):
+        mw.Shape(v, f)
+
+
+def test_faces_index_missing_vertices():
+    v, f = grid(4, 4)
+    f = f.copy()
+    f[3, 2] = 16
+    with pytest.raises(ValueError, match=r"face 3 indexes vertex 16, but the mesh has 16 vertices"):
+        mw.Shape(v, f)
+    with pytest.raises(ValueError, match="1-based faces"):
+        mw.Shape(v, grid(4, 4)[1] + 1)
+
+
+def test_bad_array_shapes():
+    with pytest.raises(ValueError, match=r"vertices must have shape \(n_vertices, 3\), got \(4, 2\)"):
+        mw.Shape(np.zeros((4, 2)), [[0, 1, 2]])
+    with pytest.raises(ValueError, match=r"triangles .* or quads .*, got \(1, 5\)"):
+        mw.Shape(np.zeros((5, 3)), [[0, 1, 2, 3, 4]])
+    with pytest.raises(ValueError, match="at least one face"):
+        mw.Shape(np.zeros((5, 3)), np.zeros((0, 3), int))
+
+
+def test_quads_are_triangulated_with_a_note():
+    v, f = grid(3, 3)
+    quads = np.array([[0, 3, 4, 1], [1, 4, 5, 2], [3, 6, 7, 4], [4, 7, 8, 5]])
+    with pytest.warns(mw.MeshWarning, match="quad faces were split"):
+        s = mw.Shape(v, quads)
+    assert s.n_faces == 8
+    assert s.area == pytest.approx(0.75)
+
+
+def test_faces_with_repeated_vertex_are_dropped():
+    v, f = grid(3, 3)
+    f = np.concatenate([f, [[0, 0, 1]]])
+    with pytest.warns(mw.MeshWarning, match="dropped 1 faces"):
+        s = mw.Shape(v, f)
+    assert s.n_faces == len(f) - 1
+
+
+def test_needle_and_zero_area_triangles_keep_everything_finite():
+    s = datasets.icosphere(2)
+    v = np.concatenate([s.vertices, [[0, 0, 1.0000001]]])
+    a, b = s.faces[0, 0], s.faces[0, 1]
+    # a needle: the new vertex sits almost on top of vertex a; and a zero-area sliver
+    mid = 0.5 * (s.vertices[a] + s.vertices[b])
+    v = np.concatenate([v, [mid]])
+    f = np.concatenate([s.faces, [[a, b, len(v) - 1]], [[a, len(v) - 2, b]]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", mw.MeshWarning)
+        shape = mw.Shape(v, f)
+        basis = mw.laplace_basis(shape, 10, cache=False)
+    assert np.all(np.isfinite(basis.eigenvalues)) and np.all(np.isfinite(basis.eigenvectors))
+    assert basis.orthonormality_error() < 1e-8
+
+
+def test_duplicated_vertices_are_glued():
+    # a sphere cut along a meridian, with the seam vertices duplicated
+    s = datasets.icosphere(3)
+    v, f = s.vertices, s.faces.copy()
+    seam = np.flatnonzero((np.abs(v[:, 1]) < 1e-9) & (v[:, 0] > 0))
+    remap = np.arange(len(v))
+    remap[seam] = len(v) + np.arange(seam.size)
+    side = v[f].mean(1)[:, 1] > 0
+    f[side] = remap[f[side]]
+    cut = mw.Shape(np.concatenate([v, v[seam]]), f)
+    with pytest.warns(mw.MeshWarning, match=f"{seam.size} duplicated vertices"):
+        b = mw.laplace_basis(cut, 16, normalize=False, cache=False)
+    ref = mw.laplace_basis(s, 16, normalize=False, cache=False)
+    np.testing.assert_allclose(b.eigenvalues, ref.eigenvalues, rtol=1e-8, atol=1e-8)
+    np.testing.assert_array_equal(b.eigenvectors[seam], b.eigenvectors[len(v) :])
+    assert b.orthonormality_error() < 1e-8
+
+
+def test_unreferenced_vertices_are_kept_with_tiny_mass():
+    s = datasets.icosphere(2)
+    v = np.concatenate([s.vertices, [[5.0, 5.0, 5.0]]])
+    shape = mw.Shape(v, s.faces)
+    with pytest.warns(mw.MeshWarning, match="1 vertices belong to no face"):
+        b = mw.laplace_basis(shape, 8, cache=False)
+    assert b.eigenvectors.shape == (163, 8)
+    assert b.mass[-1] < 1e-9 * b.mass[:-1].mean()
+    assert np.sum(np.abs(b.eigenvalues) < 1e-8) == 1  # still one component
+    assert b.orthonormality_error() < 1e-8
+    with pytest.warns(mw.MeshWarning):
+        a = mw.analyze_map(shape, shape, np.arange(163), k=8, k_source=40)
+    np.testing.assert_allclose(a.singular_values, 1.0, atol=1e-6)
+
+
+def test_non_manifold_edge():
+    v = np.array([[0, 0, 0], [1, 0, 0], [0.5, 1, 0], [0.5, -1, 0], [0.5, 0, 1]], float)
+    f = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]])  # edge 0-1 has three faces
+    shape = mw.Shape(v, f)
+    W = shape.stiffness
+    assert abs(W - W.T).max() < 1e-12
+    b = mw.laplace_basis(shape, 5, cache=False)
+    assert np.all(np.isfinite(b.eigenvalues)) and b.eigenvalues.min() > -1e-9
+
+
+def test_several_components_stay_correct():
+    s = datasets.icosphere(2)
+    v = np.concatenate([s.vertices, s.vertices * 0.5 + [4, 0, 0], s.vertices + [0, 4, 0]])
+    f = np.concatenate([s.faces, s.faces + 162, s.faces + 324])
+    shape = mw.Shape(v, f)
+    assert shape.n_components == 3
+    b = mw.laplace_basis(shape, 10, cache=False)
+    assert np.sum(np.abs(b.eigenvalues) < 1e-8) == 3
+    a = mw.analyze_map(shape, shape, np.arange(shape.n_vertices), k=10, k_source=60)
+    np.testing.assert_allclose(a.singular_values, 1.0, atol=1e-8)
+
+
+def test_single_triangle():
+    tri = mw.Shape([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    with pytest.raises(ValueError, match="use k <= 2"):
+        mw.analyze_map(tri, tri, [0, 1, 2], k=30)
+    a = mw.analyze_map(tri, tri, [0, 1, 2], k=2)
+    np.testing.assert_allclose(a.singular_values, 1.0, atol=1e-10)
+
+
+def test_k_too_large_names_the_maximum(pair):
+    s, _ = pair
+    with pytest.raises(ValueError, match="at most k=162"):
+        mw.laplace_basis(s, 500)
+
+
+# -- measures ------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "values, fragment",
+    [
+        (lambda n: np.r_[0.0, np.ones(n - 1)], "must be positive at every vertex, but 1 values are <= 0"),
+        (lambda n: np.r_[-1.0, np.ones(n - 1)], r"first: -1.0 at vertex 0"),
+        (lambda n: np.r_[np.nan, np.ones(n - 1)], "non-finite value nan at vertex 0"),
+        (lambda n: np.ones(n - 1), r"has shape \(161,\) but the shape has 162 vertices"),
+        (lambda n: "volume", "unknown measure 'volume'"),
+    ],
+)
+def test_bad_measures(pair, values, fragment):
+    s, t = pair
+    with pytest.raises(ValueError, match=fragment):
+        mw.analyze_map(s, t, np.arange(162), k=5, measure=values(162))
+
+
+# -- files ---------------------------------------------------------------------
+def test_missing_and_empty_files(tmp_path):
+    with pytest.raises(FileNotFoundError, match="no mesh file"):
+        mw.load_shape(tmp_path / "nope.off")
+    (tmp_path / "empty.off").write_text("")
+    with pytest.raises(ValueError, match="empty.off: the file is empty"):
+        mw.load_shape(tmp_path / "empty.off")
+    (tmp_path / "empty.txt").write_text("# just a comment\n")
+    with pytest.raises(ValueError, match="empty.txt: the map file is empty"):
+        mw.load_map(tmp_path / "empty.txt")
+
+
+def test_truncated_off_names_file_and_line(tmp_path):
+    p = tmp_path / "cut.off"
+    p.write_text("OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n")
+    with pytest.raises(ValueError, match=r"cut.off, line 7: truncated: the header promises 4 vertices and 2 faces"):
+        mw.load_shape(p)
+    p.write_text("OFF\n3 1 0\n0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n")
+    with pytest.raises(ValueError, match=r"cut.off, line 4: vertex 1: expected three numbers"):
+        mw.load_shape(p)
+    p.write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")
+    with pytest.raises(ValueError, match=r"line 6: face 0 indexes vertex 7, but the file has 3 vertices"):
+        mw.load_shape(p)
+    p.write_text("PLY\n")
+    with pytest.raises(ValueError, match="line 1: expected the OFF header"):
+        mw.load_shape(p)
+
+
+def test_broken_obj_and_ply(tmp_path):
+    p = tmp_path / "bad.obj"
+    p.write_text("v 0 0 0\nv 1 0 0\nf 1 2 3\n")
+    with pytest.raises(ValueError, match=r"bad.obj, line 3: face refers to vertex 3, but only 2 vertices"):
+        mw.load_shape(p)
+    p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n")
+    with pytest.raises(ValueError, match="no faces"):
+        mw.load_shape(p)
+    good = datasets.icosphere(1).to_trimesh()
+    full = tmp_path / "good.ply"
+    good.export(full)
+    data = full.read_bytes()
+    cut = tmp_path / "cut.ply"
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(ValueError, match="cut.ply"):
+        mw.load_shape(cut)
+
+
+def test_map_file_with_header_names_line(tmp_path):
+    p = tmp_path / "map.txt"
+    p.write_text("target_index\n0\n1\n")
+    with pytest.raises(ValueError, match=r"map.txt, line 1: 'target_index' is not a vertex index \(a header line\? remove it\)"):
+        mw.load_map(p)
+    p.write_text("0\n1\n2.5\n")
+    with pytest.raises(ValueError, match="line 3: '2.5' is not a whole number"):
+        mw.load_map(p)
+    p.write_text("1\n2\n0\n")
+    with pytest.raises(ValueError, match="base=1 was given but the file contains index 0"):
+        mw.load_map(p, base=1)
+
+
+# -- cache ---------------------------------------------------------------------
+def _write_entry(args):
+    import os
+
+    folder, seed = args
+    os.environ["MAPWIDGET_CACHE"] = folder
+    from mapwidget import cache
+
+    arrays = {"x": np.full(200_000, float(seed))}
+    for _ in range(20):
+        cache.store("same-key", arrays)
+    return True
+
+
+def test_concurrent_writers_never_leave_a_torn_entry(tmp_path):
+    from concurrent.futures import ProcessPoolExecutor
+
+    from mapwidget import cache
+
+    with ProcessPoolExecutor(2) as pool:
+        assert all(pool.map(_write_entry, [(str(tmp_path), 1), (str(tmp_path), 2)]))
+    got = cache.load("same-key", tmp_path)
+    assert got is not None
+    assert np.unique(got["x"]).size == 1 and got["x"][0] in (1.0, 2.0)
+    assert not list(tmp_path.glob("*.tmp"))
