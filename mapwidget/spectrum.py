@@ -124,18 +124,20 @@ def laplace_basis(shape, k, measure="area", normalize=True, solver="auto", cache
     mu = vertex_measure(shape, measure, normalize=normalize, solver=solver, cache=cache, **extra)
     layout = shape.solve_layout
     n_solve = layout.vertices.shape[0]
-    solver = resolve_solver(n_solve, k, solver)
-    limit = max_k(n_solve, solver)
+    limit = max_k(n_solve, resolve_solver(n_solve, k, solver))
     if k > limit:
         raise ValueError(
             f"k={k} eigenpairs were asked for, but {shape!r} has only {n_solve} distinct "
-            f"vertices in faces, so at most k={limit} (solver {solver!r})"
+            f"vertices in faces, so at most k={limit}"
         )
 
     # One cache family per (mesh, measure, solver); a cached basis with more
     # pairs serves a smaller k by truncation (the HKS measure, for instance,
     # needs 100 area pairs of a shape whose 300 are usually there already).
-    family = _cache.make_key("basis", CACHE_VERSION, shape.fingerprint, mu, solver)
+    # The solvers agree to round-off, so "auto" shares entries across them;
+    # a solver asked for by name gets entries of its own.
+    requested = solver
+    family = _cache.make_key("basis", CACHE_VERSION, shape.fingerprint, mu, requested)
     key = f"{family}-{k}"
     if cache:
         hit = _cache.load_at_least(family, k)

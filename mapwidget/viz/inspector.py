@@ -1,0 +1,244 @@
+"""MapInspector: both shapes side by side under one colour scale, with controls.
+
+Selection changes (index, stretch/shrink, k, colour map, global view) only
+recompute colours and send the two float32 colour buffers plus two small PNGs;
+the geometry is sent once. A measure change re-solves the bases (cached).
+"""
+
+from __future__ import annotations
+
+import html
+import traceback
+
+import numpy as np
+
+from ..analysis import MapAnalysis, analyze_map
+from ..io import load_map, load_shape
+from .colors import DEFAULT_CMAP, shared_range, to_rgb, xyz_colors
+from .plot import colorbar_png, singular_value_png
+from .scene import ShapeView
+
+__all__ = ["MapInspector"]
+
+CMAPS = ("RdBu_r", "coolwarm", "viridis", "magma", "PiYG")
+
+
+class MapInspector:
+    """Interactive inspector of a map ``T: M → N`` (source left, target right).
+
+    Parameters
+    ----------
+    source : Shape-like or MapAnalysis
+        M, or a finished analysis (then ``target`` and ``t`` are not given).
+    target : Shape-like, optional
+        N.
+    t : (n_source,) int array, optional
+        The map M → N.
+    k : int
+        Initial scale.
+    k_max : int, optional
+        Largest scale offered by the k slider (the target basis is solved once
+        at this size); default ``max(k, 60)``.
+    measure : str or array or tuple
+        As in :func:`mapwidget.analyze_map`.
+    width, height : int
+        Size of each 3D canvas in pixels.
+
+    Attributes
+    ----------
+    analysis : MapAnalysis
+        The analysis at the current scale.
+    widget : ipywidgets.VBox
+        The layout; displaying the inspector displays it.
+    """
+
+    def __init__(self, source, target=None, t=None, k=30, k_max=None, measure="area", width=400, height=360, cmap=DEFAULT_CMAP, **analysis_kwargs):
+        import ipywidgets as w
+
+        self._analysis_kwargs = analysis_kwargs
+        if isinstance(source, MapAnalysis):
+            self._full = source
+            k = source.k
+        else:
+            if target is None or t is None:
+                raise TypeError("MapInspector(source, target, t, ...) needs the target shape and the map, or a MapAnalysis")
+            k_max = max(k, 60) if k_max is None else int(k_max)
+            self._full = analyze_map(source, target, t, k=k_max, measure=measure, **analysis_kwargs)
+        self._measure = measure
+        self.analysis = self._full.at_scale(min(k, self._full.k))
+        self.cmap = cmap
+        self.selected_vertex = None
+
+        self.source_view = ShapeView(self._full.source, width, height, pickable=True)
+        self.target_view = ShapeView(self._full.target, width, height)
+
+        kmax = self._full.target_basis.k
+        self.index = w.IntSlider(value=1, min=1, max=self.analysis.k, description="indicator", continuous_update=False)
+        self.prev_button = w.Button(description="◀", layout=w.Layout(width="36px"), tooltip="previous indicator")
+        self.next_button = w.Button(description="▶", layout=w.Layout(width="36px"), tooltip="next indicator")
+        self.end = w.ToggleButtons(options=[("stretch (largest s)", "stretch"), ("shrink (smallest s)", "shrink")], value="stretch", description="end")
+        self.k_slider = w.IntSlider(value=self.analysis.k, min=2, max=kmax, description="scale k", continuous_update=False)
+        measures = ["area", "hks"] + ([] if isinstance(measure, str) else ["custom"])
+        self.measure_menu = w.Dropdown(options=measures, value=measure if isinstance(measure, str) else "custom", description="measure")
+        self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
+        self.global_view = w.Checkbox(value=False, description="global view (XYZ colour transfer)")
+        self.link_cameras = w.Checkbox(value=True, description="link cameras")
+        self.sv_image = w.Image(format="png", layout=w.Layout(width="360px"))
+        self.colorbar = w.Image(format="png", layout=w.Layout(width=f"{2 * width}px"))
+        self.readout = w.HTML()
+        self.status = w.HTML()
+        self._links = []
+
+        self.index.observe(self._guard(self._on_selection), names="value")
+        self.end.observe(self._guard(self._on_selection), names="value")
+        self.cmap_menu.observe(self._guard(self._on_selection), names="value")
+        self.global_view.observe(self._guard(self._on_selection), names="value")
+        self.k_slider.observe(self._guard(self._on_scale), names="value")
+        self.measure_menu.observe(self._guard(self._on_measure), names="value")
+        self.link_cameras.observe(self._guard(self._on_link), names="value")
+        self.prev_button.on_click(self._guard(lambda _: self._step(-1)))
+        self.next_button.on_click(self._guard(lambda _: self._step(+1)))
+        self.source_view.picker.observe(self._guard(self._on_pick), names="point")
+
+        titles = w.HBox([
+            w.HTML(f"<b>source M</b>: {html.escape(self._full.source.name or '')} — w∘T", layout=w.Layout(width=f"{width}px")),
+            w.HTML(f"<b>target N</b>: {html.escape(self._full.target.name or '')} — w", layout=w.Layout(width=f"{width}px")),
+        ])
+        views = w.HBox([self.source_view.renderer, self.target_view.renderer])
+        controls = w.VBox([
+            w.HBox([self.prev_button, self.index, self.next_button]),
+            self.end, self.k_slider, self.measure_menu, self.cmap_menu, self.global_view, self.link_cameras,
+            self.readout,
+        ])
+        self.widget = w.VBox([titles, views, self.colorbar, w.HBox([controls, self.sv_image]), self.status])
+        self._on_link()
+        self._redraw()
+
+    # -- construction from files ---------------------------------------------------
+    @classmethod
+    def from_files(cls, source_path, target_path, map_path, base=0, **kwargs):
+        """Inspector for meshes and a map read from files (see :func:`mapwidget.load_map`)."""
+        return cls(load_shape(source_path), load_shape(target_path), load_map(map_path, base=base), **kwargs)
+
+    # -- display -------------------------------------------------------------------
+    def _ipython_display_(self):
+        from IPython.display import display
+
+        display(self.widget)
+
+    def __repr__(self):
+        a = self.analysis
+        return f"<MapInspector {a.source.name or 'source'} -> {a.target.name or 'target'}, k={a.k}, {self.end.value} #{self.index.value}>"
+
+    # -- state -----------------------------------------------------------------------
+    @property
+    def selected_index(self):
+        """Position of the shown singular vector in the descending order (0-based)."""
+        i = self.index.value - 1
+        return i if self.end.value == "stretch" else self.analysis.k - 1 - i
+
+    def _guard(self, fn):
+        """Run a callback; show any error in the widget instead of losing it in a log."""
+
+        def run(*args):
+            try:
+                fn(*args)
+                self.status.value = ""
+            except Exception as exc:  # shown to the user, widget stays usable
+                detail = html.escape("".join(traceback.format_exception_only(type(exc), exc)).strip())
+                self.status.value = f"<div style='color:#b00020'><b>error:</b> {detail}</div>"
+
+        return run
+
+    def _step(self, delta):
+        self.index.value = int(np.clip(self.index.value + delta, 1, self.analysis.k))
+
+    def _on_selection(self, change=None):
+        self._redraw()
+
+    def _on_scale(self, change):
+        self.analysis = self._full.at_scale(int(change["new"]))
+        self.index.max = self.analysis.k
+        self._redraw()
+
+    def _on_measure(self, change):
+        if change["new"] == "custom":
+            measure = self._measure
+        else:
+            measure = change["new"]
+        a = self._full
+        self._full = analyze_map(a.source, a.target, a.map, k=a.target_basis.k, k_source=a.k_source, measure=measure, **self._analysis_kwargs)
+        self.analysis = self._full.at_scale(self.k_slider.value)
+        self._redraw()
+
+    def _on_link(self, change=None):
+        import ipywidgets as w
+
+        for link in self._links:
+            link.unlink()
+        self._links = []
+        if self.link_cameras.value:
+            a, b = self.source_view, self.target_view
+            b.camera.position = a.camera.position
+            b.camera.quaternion = a.camera.quaternion
+            self._links = [w.jslink((a.camera, name), (b.camera, name)) for name in ("position", "quaternion", "up")]
+
+    def _on_pick(self, change):
+        picker = self.source_view.picker
+        if picker.faceIndex is None or picker.faceIndex < 0:
+            return
+        self.selected_vertex = self.source_view.nearest_vertex(picker.faceIndex, change["new"])
+        self._redraw()
+
+    # -- drawing -----------------------------------------------------------------------
+    def current_values(self):
+        """(w∘T on M, w on N) for the shown indicator."""
+        j = self.selected_index
+        w_n = self.analysis.target_basis.eigenvectors[:, : self.analysis.k] @ self.analysis.V[:, j]
+        return w_n[self.analysis.map], w_n
+
+    def _redraw(self):
+        a = self.analysis
+        j = self.selected_index
+        if self.global_view.value:
+            src_rgb, tgt_rgb = xyz_colors(a.source.vertices, a.target.vertices, a.map)
+            self.colorbar.value = b""
+            label = "global view: target XYZ as RGB, pulled back to the source"
+        else:
+            w_m, w_n = self.current_values()
+            vmin, vmax = shared_range(w_m, w_n)
+            src_rgb = to_rgb(w_m, vmin, vmax, self.cmap_menu.value)
+            tgt_rgb = to_rgb(w_n, vmin, vmax, self.cmap_menu.value)
+            label = f"w_{j + 1} (s_{j + 1} = {a.singular_values[j]:.3f}), one scale for both shapes"
+            self.colorbar.value = colorbar_png(vmin, vmax, self.cmap_menu.value, label)
+        self.source_view.set_colors(src_rgb)
+        self.target_view.set_colors(tgt_rgb)
+        self.sv_image.value = singular_value_png(a.singular_values, selected=j, title=f"singular values, k = {a.k}")
+        self._update_readout(j)
+
+    def _update_readout(self, j):
+        a = self.analysis
+        x = self.selected_vertex
+        head = f"<b>s_{j + 1} = {a.singular_values[j]:.4f}</b> ({'stretch' if a.singular_values[j] >= 1 else 'shrink'})"
+        if x is None:
+            self.source_view.mark(None)
+            self.target_view.mark(None)
+            self.readout.value = head + "<br><i>double-click the source to pick a vertex</i>"
+            return
+        y = int(a.map[x])
+        self.source_view.mark(x)
+        self.target_view.mark(y)
+        w_m, w_n = self.current_values()
+        ratio = a.source_basis.mass[x] / a.target_basis.mass[y]
+        self.readout.value = (
+            f"{head}<br>vertex x = {x} on M → T(x) = {y} on N<br>"
+            f"w∘T(x) = {w_m[x]:.4g} = w(T(x)) = {w_n[y]:.4g}<br>"
+            f"local area ratio μ_M(x)/μ_N(T(x)) = {ratio:.3g}"
+        )
+
+    # -- output ------------------------------------------------------------------------
+    def save_png(self, path, **kwargs):
+        """Static figure of the current view (both shapes, shared scale, singular values)."""
+        from .static import plot_analysis
+
+        return plot_analysis(self.analysis, index=self.selected_index, cmap=self.cmap_menu.value, path=path, **kwargs)

@@ -1,0 +1,128 @@
+"""Python-side checks of MapInspector (the browser test is separate)."""
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pythreejs")
+
+import ipywidgets
+
+import mapwidget as mw
+from mapwidget import datasets
+
+
+@pytest.fixture(scope="module")
+def demo():
+    d = datasets.demo_pair(subdivisions=3)
+    return d, mw.MapInspector(d.source, d.target, d.map, k=20, k_max=40)
+
+
+class Sent:
+    """Capture what widgets send to the front end."""
+
+    def __init__(self, monkeypatch):
+        self.messages = []
+        orig = ipywidgets.Widget._send
+
+        def spy(widget, msg, buffers=None):
+            self.messages.append((widget, msg, buffers or []))
+            return orig(widget, msg, buffers)
+
+        monkeypatch.setattr(ipywidgets.Widget, "_send", spy)
+
+    def nbytes(self):
+        return sum(len(memoryview(b).cast("B")) for _, _, bufs in self.messages for b in bufs)
+
+    def widgets(self):
+        return {id(w) for w, _, _ in self.messages}
+
+
+def test_colours_follow_the_indicator_under_one_scale(demo):
+    d, ins = demo
+    ins.end.value = "stretch"
+    ins.index.value = 1
+    w_m, w_n = ins.current_values()
+    np.testing.assert_array_equal(w_m, w_n[d.map])  # same value at corresponding points
+    src = ins.source_view.colors.array
+    tgt = ins.target_view.colors.array
+    assert src.dtype == np.float32 and src.shape == (d.source.n_vertices, 3)
+    # same colour where the map sends a source vertex
+    np.testing.assert_array_equal(src, tgt[d.map])
+
+
+def test_selection_change_sends_only_colour_buffers(demo, monkeypatch):
+    d, ins = demo
+    sent = Sent(monkeypatch)
+    ins.index.value = 2
+    geometry_widgets = {id(a) for v in (ins.source_view, ins.target_view) for name, a in v.mesh.geometry.attributes.items() if name != "color"}
+    assert not (sent.widgets() & geometry_widgets)
+    colour_bytes = sum(
+        len(memoryview(b).cast("B")) for w, _, bufs in sent.messages for b in bufs if w in (ins.source_view.colors, ins.target_view.colors)
+    )
+    n = d.source.n_vertices + d.target.n_vertices
+    assert colour_bytes == 12 * n
+
+
+def test_stretch_shrink_and_scale(demo):
+    d, ins = demo
+    ins.end.value = "shrink"
+    ins.index.value = 1
+    assert ins.selected_index == ins.analysis.k - 1
+    ins.k_slider.value = 10
+    assert ins.analysis.k == 10 and ins.index.max == 10
+    np.testing.assert_allclose(ins.analysis.singular_values, ins._full.at_scale(10).singular_values)
+    ins.k_slider.value = 20
+    ins.end.value = "stretch"
+
+
+def test_rapid_moves_end_in_the_last_state(demo):
+    _, ins = demo
+    for v in list(range(1, 20)) * 2 + [7]:
+        ins.index.value = v
+    assert ins.index.value == 7
+    w_m, w_n = ins.current_values()
+    expected = ins.analysis.target_functions[:, 6]
+    np.testing.assert_allclose(w_n, expected)
+
+
+def test_callback_error_is_shown_and_widget_stays_usable(demo, monkeypatch):
+    _, ins = demo
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("planted failure")
+
+    monkeypatch.setattr(ins.analysis, "_indicators", boom, raising=False)
+    monkeypatch.setattr(type(ins), "current_values", lambda self: boom())
+    ins.index.value = 3
+    assert "planted failure" in ins.status.value
+    monkeypatch.undo()
+    ins.index.value = 4
+    assert ins.status.value == ""
+
+
+def test_global_view_and_picking(demo):
+    d, ins = demo
+    ins.global_view.value = True
+    src = ins.source_view.colors.array
+    np.testing.assert_allclose(src, ins.target_view.colors.array[d.map])
+    ins.global_view.value = False
+    view = ins.source_view
+    face = 7
+    corner = int(d.source.faces[face, 1])
+    view.picker.faceIndex = face
+    view.picker.point = tuple(float(x) for x in view.positions[corner])
+    assert ins.selected_vertex == corner
+    assert f"vertex x = {corner}" in ins.readout.value
+    assert ins.target_view.marker.visible
+
+
+def test_repr_is_one_line(demo):
+    _, ins = demo
+    r = repr(ins)
+    assert "\n" not in r and r.startswith("<MapInspector")
+
+
+def test_save_png(tmp_path, demo):
+    _, ins = demo
+    ins.save_png(tmp_path / "fig.png")
+    assert (tmp_path / "fig.png").stat().st_size > 10_000
