@@ -153,7 +153,9 @@ def creature(subdivisions=4, name="creature"):
     body = np.array([1.3, 0.75, 0.7])
     v = u * r[:, None] * body
     limbs = {k: w / w.max() for k, w in weights.items()}
-    return Shape(v, sphere.faces, name=name), limbs
+    # built z-up; stored y-up (x forward, y up, z to the left), as most mesh files are
+    v = np.stack([v[:, 0], v[:, 2], -v[:, 1]], axis=1)
+    return Shape(v, sphere.faces[:, [0, 1, 2]], name=name), limbs
 
 
 def demo_pair(subdivisions=4, inflate=1.6, patch_radius=0.35, seed=0):
@@ -183,13 +185,13 @@ def demo_pair(subdivisions=4, inflate=1.6, patch_radius=0.35, seed=0):
     # pose: bend the tail upwards about a horizontal axis at the tail root
     tail = limbs["tail"]
     bend = np.clip((tail - 0.05) / 0.5, 0.0, 1.0)
-    root = np.array([-1.3, 0.0, 0.2])
+    root = np.array([-1.3, 0.2, 0.0])
     angle = 0.7 * bend
     rel = v - root
     c, s = np.cos(angle), np.sin(angle)
-    x = c * rel[:, 0] - s * rel[:, 2]
-    z = s * rel[:, 0] + c * rel[:, 2]
-    v = np.where(bend[:, None] > 0, np.stack([x, rel[:, 1], z], 1) + root, v)
+    x = c * rel[:, 0] - s * rel[:, 1]
+    y = s * rel[:, 0] + c * rel[:, 1]
+    v = np.where(bend[:, None] > 0, np.stack([x, y, rel[:, 2]], 1) + root, v)
 
     # area change: inflate the head
     head = limbs["head"]
@@ -210,7 +212,7 @@ def demo_pair(subdivisions=4, inflate=1.6, patch_radius=0.35, seed=0):
 
     offsets = source.vertices[patch] - source.vertices[src_tip]
     offsets[:, 0] *= -1.0  # the back leg faces the other way along the body
-    offsets[:, 1] *= -1.0
+    offsets[:, 2] *= -1.0  # and sits on the other side
     dest_idx = np.flatnonzero(dest)
     near = cKDTree(source.vertices[dest_idx]).query(source.vertices[dst_tip] + offsets)[1]
     t[patch] = dest_idx[near]

@@ -45,7 +45,7 @@ def test_colours_follow_the_indicator_under_one_scale(demo):
     np.testing.assert_array_equal(w_m, w_n[d.map])  # same value at corresponding points
     src = ins.source_view.colors.array
     tgt = ins.target_view.colors.array
-    assert src.dtype == np.float32 and src.shape == (d.source.n_vertices, 3)
+    assert src.dtype == np.uint8 and src.shape == (d.source.n_vertices, 3)
     # same colour where the map sends a source vertex
     np.testing.assert_array_equal(src, tgt[d.map])
 
@@ -60,7 +60,7 @@ def test_selection_change_sends_only_colour_buffers(demo, monkeypatch):
         len(memoryview(b).cast("B")) for w, _, bufs in sent.messages for b in bufs if w in (ins.source_view.colors, ins.target_view.colors)
     )
     n = d.source.n_vertices + d.target.n_vertices
-    assert colour_bytes == 12 * n
+    assert colour_bytes == 3 * n  # normalised uint8 RGB
 
 
 def test_stretch_shrink_and_scale(demo):

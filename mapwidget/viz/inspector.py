@@ -15,7 +15,7 @@ import numpy as np
 from ..analysis import MapAnalysis, analyze_map
 from ..io import load_map, load_shape
 from .colors import DEFAULT_CMAP, shared_range, to_rgb, xyz_colors
-from .plot import colorbar_png, singular_value_png
+from .plot import SingularValuePlot, colorbar_png
 from .scene import ShapeView
 
 __all__ = ["MapInspector"]
@@ -83,8 +83,13 @@ class MapInspector:
         self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
         self.global_view = w.Checkbox(value=False, description="global view (XYZ colour transfer)")
         self.link_cameras = w.Checkbox(value=True, description="link cameras")
+        self.sv_plot = SingularValuePlot()
         self.sv_image = w.Image(format="png", layout=w.Layout(width="360px"))
-        self.colorbar = w.Image(format="png", layout=w.Layout(width=f"{2 * width}px"))
+        self.colorbar = w.Image(format="png", layout=w.Layout(width=f"{width}px", height="18px"))
+        self.colorbar_low = w.HTML(layout=w.Layout(width="90px"))
+        self.colorbar_high = w.HTML(layout=w.Layout(width="90px"))
+        self.colorbar_label = w.HTML()
+        self._colorbar_cmap = None
         self.readout = w.HTML()
         self.status = w.HTML()
         self._links = []
@@ -110,7 +115,8 @@ class MapInspector:
             self.end, self.k_slider, self.measure_menu, self.cmap_menu, self.global_view, self.link_cameras,
             self.readout,
         ])
-        self.widget = w.VBox([titles, views, self.colorbar, w.HBox([controls, self.sv_image]), self.status])
+        bar = w.HBox([self.colorbar_low, self.colorbar, self.colorbar_high, self.colorbar_label], layout=w.Layout(align_items="center"))
+        self.widget = w.VBox([titles, views, bar, w.HBox([controls, self.sv_image]), self.status])
         self._on_link()
         self._redraw()
 
@@ -200,20 +206,27 @@ class MapInspector:
     def _redraw(self):
         a = self.analysis
         j = self.selected_index
+        cmap = self.cmap_menu.value
         if self.global_view.value:
             src_rgb, tgt_rgb = xyz_colors(a.source.vertices, a.target.vertices, a.map)
-            self.colorbar.value = b""
-            label = "global view: target XYZ as RGB, pulled back to the source"
+            self.colorbar.layout.visibility = "hidden"
+            self.colorbar_low.value = self.colorbar_high.value = ""
+            self.colorbar_label.value = "global view: target XYZ as RGB, pulled back to the source"
         else:
             w_m, w_n = self.current_values()
             vmin, vmax = shared_range(w_m, w_n)
-            src_rgb = to_rgb(w_m, vmin, vmax, self.cmap_menu.value)
-            tgt_rgb = to_rgb(w_n, vmin, vmax, self.cmap_menu.value)
-            label = f"w_{j + 1} (s_{j + 1} = {a.singular_values[j]:.3f}), one scale for both shapes"
-            self.colorbar.value = colorbar_png(vmin, vmax, self.cmap_menu.value, label)
+            src_rgb = to_rgb(w_m, vmin, vmax, cmap)
+            tgt_rgb = to_rgb(w_n, vmin, vmax, cmap)
+            if cmap != self._colorbar_cmap:
+                self.colorbar.value = colorbar_png(cmap)
+                self._colorbar_cmap = cmap
+            self.colorbar.layout.visibility = "visible"
+            self.colorbar_low.value = f"<div style='text-align:right;padding-right:6px'>{vmin:.3g}</div>"
+            self.colorbar_high.value = f"<div style='padding-left:6px'>{vmax:.3g}</div>"
+            self.colorbar_label.value = f"w<sub>{j + 1}</sub> on both shapes, one scale (s<sub>{j + 1}</sub> = {a.singular_values[j]:.3f})"
         self.source_view.set_colors(src_rgb)
         self.target_view.set_colors(tgt_rgb)
-        self.sv_image.value = singular_value_png(a.singular_values, selected=j, title=f"singular values, k = {a.k}")
+        self.sv_image.value = self.sv_plot.render(a.singular_values, j, title=f"singular values, k = {a.k}")
         self._update_readout(j)
 
     def _update_readout(self, j):

@@ -1,49 +1,78 @@
 """Matplotlib images for the widget: the singular-value plot and the colour bar.
 
 Rendered off-screen (Agg) to PNG bytes and shown in ``ipywidgets.Image``, so
-no front-end extension beyond ipywidgets is needed.
+no front-end extension beyond ipywidgets is needed. A selection change only
+moves the marker: the plot's background is drawn once per set of singular
+values and the marker is blitted onto it (a few milliseconds instead of a
+full redraw's ~80 ms).
 """
 
 from __future__ import annotations
 
 import io
 
+import numpy as np
+
 from .static import plot_singular_values
 
-__all__ = ["singular_value_png", "colorbar_png"]
+__all__ = ["SingularValuePlot", "colorbar_png", "png_bytes"]
 
 
-def _png(fig, dpi=96):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+def png_bytes(rgb):
+    """Fast PNG encoding of an (h, w, 3) uint8 array."""
+    from PIL import Image
 
-    FigureCanvasAgg(fig)
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
+    Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="png", compress_level=1)
     return buf.getvalue()
 
 
-def singular_value_png(singular_values, selected=None, width=360, height=260, title=None):
-    """PNG bytes of the singular-value plot with the selected index marked."""
-    from matplotlib.figure import Figure
+class SingularValuePlot:
+    """The s_i-against-i plot with a movable selection marker.
 
-    fig = Figure(figsize=(width / 96, height / 96))
-    ax = fig.add_subplot(1, 1, 1)
-    plot_singular_values(ax, singular_values, selected=selected)
-    if title:
-        ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    return _png(fig)
+    Parameters
+    ----------
+    width, height : int
+        Image size in pixels.
+    """
+
+    def __init__(self, width=360, height=260):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        self.figure = Figure(figsize=(width / 100, height / 100), dpi=100)
+        self.canvas = FigureCanvasAgg(self.figure)
+        self.ax = self.figure.add_subplot(1, 1, 1)
+        self._values = None
+        self._background = None
+        self._marker = None
+
+    def _draw_background(self, singular_values, title):
+        self.ax.clear()
+        plot_singular_values(self.ax, singular_values)
+        if title:
+            self.ax.set_title(title, fontsize=9)
+        self.figure.tight_layout()
+        self.canvas.draw()
+        self._background = self.canvas.copy_from_bbox(self.figure.bbox)
+        self._marker = self.ax.scatter([1], [singular_values[0]], s=130, facecolors="none", edgecolors="k", linewidths=1.6, animated=True)
+        self._values = np.array(singular_values, copy=True)
+
+    def render(self, singular_values, selected, title=None):
+        """PNG bytes of the plot with ``selected`` (0-based) marked."""
+        s = np.asarray(singular_values)
+        if self._values is None or self._values.shape != s.shape or not np.array_equal(self._values, s):
+            self._draw_background(s, title)
+        self.canvas.restore_region(self._background)
+        self._marker.set_offsets([[selected + 1, s[selected]]])
+        self.ax.draw_artist(self._marker)
+        return png_bytes(np.asarray(self.canvas.buffer_rgba())[..., :3])
 
 
-def colorbar_png(vmin, vmax, cmap, label, width=420, height=70):
-    """PNG bytes of a horizontal colour bar with its numeric range."""
-    from matplotlib.cm import ScalarMappable
-    from matplotlib.colors import Normalize
-    from matplotlib.figure import Figure
+def colorbar_png(cmap, width=420, height=18):
+    """PNG bytes of a horizontal colour gradient (the range is shown as text beside it)."""
+    from matplotlib import colormaps
 
-    fig = Figure(figsize=(width / 96, height / 96))
-    ax = fig.add_axes([0.05, 0.55, 0.9, 0.3])
-    fig.colorbar(ScalarMappable(norm=Normalize(vmin, vmax), cmap=cmap), cax=ax, orientation="horizontal")
-    ax.set_title(label, fontsize=8, pad=2)
-    ax.tick_params(labelsize=7)
-    return _png(fig)
+    x = np.linspace(0.0, 1.0, width)
+    rgb = (colormaps[cmap](x)[:, :3] * 255).astype(np.uint8)
+    return png_bytes(np.repeat(rgb[None], height, axis=0))

@@ -4,14 +4,25 @@ Each shape is drawn in its own unit frame (centred, scaled to radius 1), so two
 cameras with the same position frame their own shape; that is what lets the
 inspector link cameras with a plain front-end link. Normals are computed here
 (pythreejs' ``computeVertexNormals`` call fails in JupyterLab), and every array
-is sent as float32/uint32 so that pythreejs neither casts nor warns.
+is sent as float32/uint32/uint8 so that pythreejs neither casts nor warns.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ShapeView", "vertex_normals", "unit_frame"]
+__all__ = ["ShapeView", "vertex_normals", "unit_frame", "VIEW"]
+
+#: Default viewing direction in the unit frame: front, a little right and above,
+#: y up (the convention of most mesh files and of the demo data).
+VIEW = (0.35, 0.28, 0.89)
+FOV = 36.0
+
+
+def camera_position(direction=VIEW, fov=FOV, margin=1.08):
+    """A camera position that frames the unit sphere (the shape's bounding radius)."""
+    d = np.asarray(direction, dtype=np.float64)
+    return (d / np.linalg.norm(d) * margin / np.sin(np.radians(fov) / 2)).tolist()
 
 
 def vertex_normals(vertices, faces):
@@ -54,13 +65,15 @@ class ShapeView:
     picker : pythreejs.Picker or None
     """
 
-    def __init__(self, shape, width=400, height=360, pickable=False, background="#ffffff"):
+    def __init__(self, shape, width=400, height=360, pickable=False, background="#e9ebef"):
         import pythreejs as p3
 
         self.shape = shape
         self.positions = unit_frame(shape.vertices)
         n = shape.n_vertices
-        self.colors = p3.BufferAttribute(array=np.full((n, 3), 0.8, dtype=np.float32), normalized=False)
+        # colours travel as normalised uint8 (3 bytes per vertex), the only
+        # buffer a selection change sends
+        self.colors = p3.BufferAttribute(array=np.full((n, 3), 204, dtype=np.uint8), normalized=True)
         geometry = p3.BufferGeometry(
             attributes={
                 "position": p3.BufferAttribute(array=self.positions, normalized=False),
@@ -76,23 +89,31 @@ class ShapeView:
             material=p3.MeshLambertMaterial(color="#111111"),
             visible=False,
         )
-        key_light = p3.DirectionalLight(color="white", intensity=0.65, position=[2.0, 3.0, 2.5])
-        self.camera = p3.PerspectiveCamera(position=[0.0, 0.0, 2.9], up=[0, 1, 0], fov=40, aspect=width / height, near=0.05, far=50, children=[key_light])
-        self.scene = p3.Scene(children=[self.mesh, self.marker, self.camera, p3.AmbientLight(color="white", intensity=0.45)], background=background)
+        # A hemisphere light riding on the camera shades the surface by how it
+        # faces the viewer. Shadow-casting lights (directional, point, spot) are
+        # avoided: creating one makes pythreejs 2.4.2 log "Error setting state:
+        # t.on is not a function" in JupyterLab 4 (their `shadow` sub-object).
+        key_light = p3.HemisphereLight(color="#ffffff", groundColor="#111111", intensity=0.95, position=[0.2, 1.0, 0.35])
+        self.camera = p3.PerspectiveCamera(position=camera_position(), up=[0, 1, 0], fov=FOV, aspect=width / height, near=0.05, far=50, children=[key_light])
+        self.scene = p3.Scene(children=[self.mesh, self.marker, self.camera, p3.AmbientLight(color="white", intensity=0.12)], background=background)
         self.orbit = p3.OrbitControls(controlling=self.camera)
         controls = [self.orbit]
         self.picker = None
         if pickable:
             self.picker = p3.Picker(controlling=self.mesh, event="dblclick")
             controls.append(self.picker)
-        self.renderer = p3.Renderer(scene=self.scene, camera=self.camera, controls=controls, width=width, height=height, antialias=True)
+        # _width/_height given up front: pythreejs links them to width/height after
+        # construction, and the update that link would send arrives while the
+        # front-end model is still being built ("Error setting state: t.on is not
+        # a function" in JupyterLab 4).
+        self.renderer = p3.Renderer(scene=self.scene, camera=self.camera, controls=controls, width=width, height=height, _width=width, _height=height, antialias=True)
 
     def set_colors(self, rgb):
-        """Replace the vertex colours: an (n, 3) float32 array is the only thing sent."""
-        rgb = np.ascontiguousarray(rgb, dtype=np.float32)
+        """Replace the vertex colours, (n, 3) floats in [0, 1]; sent as uint8."""
+        rgb = np.asarray(rgb)
         if rgb.shape != (self.shape.n_vertices, 3):
             raise ValueError(f"colours must have shape ({self.shape.n_vertices}, 3), got {rgb.shape}")
-        self.colors.array = rgb
+        self.colors.array = np.ascontiguousarray(np.rint(np.clip(rgb, 0.0, 1.0) * 255.0), dtype=np.uint8)
 
     def mark(self, vertex):
         """Show the marker at a vertex (None hides it)."""

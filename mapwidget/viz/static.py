@@ -12,9 +12,8 @@ from .colors import DEFAULT_CMAP, shared_range, to_rgb
 __all__ = ["plot_analysis", "plot_singular_values", "draw_shape"]
 
 
-def _light(shape):
-    """Per-face Lambert shading factor in [0.35, 1] from a fixed head light."""
-    v, f = shape.vertices, shape.faces
+def _light(v, f):
+    """Per-face Lambert shading factor in [0.35, 1] from a fixed light."""
     n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
     n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
     light = np.array([0.3, -0.5, 0.8])
@@ -22,13 +21,15 @@ def _light(shape):
     return 0.35 + 0.65 * np.abs(n @ light)
 
 
-def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=15, azim=-60):
+def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-65):
     """Draw a shape on a 3D axes, coloured by per-vertex ``values``."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    v, f = shape.vertices, shape.faces
+    # matplotlib's 3D axes are z-up; meshes are usually y-up: plot (x, -z, y)
+    v = shape.vertices[:, [0, 2, 1]] * np.array([1.0, -1.0, 1.0])
+    f = shape.faces
     face_values = np.asarray(values)[f].mean(1)
-    rgb = to_rgb(face_values, vmin, vmax, cmap) * _light(shape)[:, None]
+    rgb = to_rgb(face_values, vmin, vmax, cmap) * _light(v, f)[:, None]
     poly = Poly3DCollection(v[f], facecolors=np.clip(rgb, 0, 1), edgecolors="none", linewidths=0)
     ax.add_collection3d(poly)
     centre = 0.5 * (v.min(0) + v.max(0))
@@ -57,7 +58,7 @@ def plot_singular_values(ax, singular_values, selected=None, stretch=None):
     ax.grid(alpha=0.3)
 
 
-def plot_analysis(analysis, index=0, cmap=DEFAULT_CMAP, elev=15, azim=-60, figsize=(12, 4.2), path=None, dpi=110):
+def plot_analysis(analysis, index=0, cmap=DEFAULT_CMAP, elev=20, azim=-65, figsize=(12, 4.2), path=None, dpi=110):
     """Figure of one indicator on both shapes plus the singular-value plot.
 
     Parameters

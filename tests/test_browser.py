@@ -1,0 +1,214 @@
+"""The quickstart notebook in a real browser: JupyterLab and Notebook 7.
+
+Starts the Jupyter server on 127.0.0.1 (no token), opens the quickstart in
+headless Chromium (Debian's /usr/bin/chromium, driven by Playwright), runs all
+cells, and checks what a person would see. Screenshots go to
+``artifacts/ui/<front end>/`` (git-ignored).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.ui
+
+ROOT = Path(__file__).resolve().parent.parent
+CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
+ARTIFACTS = ROOT / "artifacts" / "ui"
+CANVAS = (400, 360)
+BAD_TEXT = ("Error displaying widget", "can not be instantiated", "Failed to load model class")
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module", params=["lab", "notebook"])
+def server(request, tmp_path_factory):
+    if not Path(CHROMIUM).exists():
+        pytest.fail(f"{CHROMIUM} is missing: the browser tests need Debian's chromium (scripts/test.sh installs it)")
+    root = tmp_path_factory.mktemp(f"jupyter-{request.param}")
+    shutil.copy(ROOT / "notebooks" / "quickstart.ipynb", root / "quickstart.ipynb")
+    import nbformat
+
+    # a notebook that touches no widget: errors it shows belong to the front end itself
+    empty = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])
+    empty.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nbformat.write(empty, root / "baseline.ipynb")
+    port = _free_port()
+    env = dict(os.environ, MAPWIDGET_PROGRESS="off", JUPYTER_CONFIG_DIR=str(root / ".config"), JUPYTER_RUNTIME_DIR=str(root / ".runtime"))
+    module = "jupyterlab" if request.param == "lab" else "notebook"
+    cmd = [
+        sys.executable, "-m", module, "--no-browser", f"--port={port}", "--ServerApp.ip=127.0.0.1",
+        "--IdentityProvider.token=", "--ServerApp.password=", f"--ServerApp.root_dir={root}",
+        "--expose-app-in-browser", "--ServerApp.disable_check_xsrf=True", "--allow-root",
+    ]
+    log = open(root / "server.log", "w")
+    proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
+    base = f"http://127.0.0.1:{port}"
+    deadline = time.time() + 90
+    while time.time() < deadline:
+        try:
+            urllib.request.urlopen(f"{base}/api/status", timeout=2)
+            break
+        except OSError:
+            if proc.poll() is not None:
+                break
+            time.sleep(0.5)
+    else:
+        proc.kill()
+        pytest.fail(f"jupyter {module} did not start: {(root / 'server.log').read_text()[-2000:]}")
+    if proc.poll() is not None:
+        pytest.fail(f"jupyter {module} exited: {(root / 'server.log').read_text()[-2000:]}")
+    if request.param == "lab":
+        # separate workspaces, so that neither page restores the other's tabs
+        url, baseline_url = f"{base}/lab/workspaces/quickstart/tree/quickstart.ipynb", f"{base}/lab/workspaces/baseline/tree/baseline.ipynb"
+    else:
+        url, baseline_url = f"{base}/notebooks/quickstart.ipynb", f"{base}/notebooks/baseline.ipynb"
+    yield request.param, url, baseline_url
+    proc.terminate()
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+    log.close()
+
+
+def _image(png_bytes):
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png_bytes)).convert("RGB"), dtype=np.float64)
+
+
+def _kernel_idle_js():
+    return """() => {
+        const app = window.jupyterapp;
+        if (!app) return false;
+        const w = app.shell.currentWidget;
+        const ctx = w && w.sessionContext;
+        const k = ctx && ctx.session && ctx.session.kernel;
+        return !!k && k.status === 'idle';
+    }"""
+
+
+@pytest.fixture(scope="module")
+def page(server):
+    from playwright.sync_api import sync_playwright
+
+    front_end, url, baseline_url = server
+    out = ARTIFACTS / front_end
+    out.mkdir(parents=True, exist_ok=True)
+    errors = []
+    with sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=CHROMIUM,
+            headless=True,
+            args=["--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"],
+        )
+        # Notebook 7.6 raises "Cannot read properties of undefined (reading
+        # 'schema')" on every page, an empty notebook included; what the front end
+        # reports on a widget-free notebook is its own and is subtracted below.
+        baseline = []
+        pg = browser.new_page()
+        pg.on("pageerror", lambda exc: baseline.append(f"pageerror: {exc}"))
+        pg.on("console", lambda msg: baseline.append(f"console {msg.type}: {msg.text}") if msg.type == "error" else None)
+        pg.goto(baseline_url)
+        pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
+        pg.wait_for_timeout(2000)
+        pg.close()
+        errors.append(("baseline", set(baseline)))
+        pg = browser.new_page(viewport={"width": 1400, "height": 1600})
+        pg.on("pageerror", lambda exc: errors.append(f"pageerror: {exc}"))
+        pg.on("console", lambda msg: errors.append(f"console {msg.type}: {msg.text}") if msg.type == "error" else None)
+        pg.goto(url)
+        pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
+        pg.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+        # the inspector's two canvases, then the static figure of the last cell
+        pg.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 2", timeout=180_000)
+        pg.wait_for_function(_kernel_idle_js(), timeout=180_000)
+        pg.wait_for_timeout(3000)  # let WebGL draw
+        pg.screenshot(path=str(out / "page.png"), full_page=True)
+        yield front_end, pg, errors, out
+        browser.close()
+
+
+def _canvases(pg):
+    return pg.locator(".jupyter-widgets canvas")
+
+
+def _shots(pg, out, tag):
+    canvases = _canvases(pg)
+    shots = []
+    for i in range(2):
+        c = canvases.nth(i)
+        c.scroll_into_view_if_needed()
+        png = c.screenshot(path=str(out / f"{tag}-{'source' if i == 0 else 'target'}.png"))
+        shots.append(_image(png))
+    return shots
+
+
+def _click_and_wait(pg, locator, before, out, tag):
+    locator.click()
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        pg.wait_for_timeout(700)
+        after = _shots(pg, out, tag)
+        if all(np.abs(a - b).mean() > 0.5 for a, b in zip(after, before)):
+            return after
+    return after
+
+
+def test_no_widget_errors(page):
+    _, pg, errors, _ = page
+    text = pg.locator("body").inner_text()
+    for bad in BAD_TEXT:
+        assert bad not in text
+    (_, baseline), *seen = errors
+    serious = [e for e in seen if e not in baseline and "Failed to load resource" not in e]
+    assert not serious, serious
+    with open(page[3] / "console-errors.txt", "w") as fh:
+        fh.write("front end's own (also on a widget-free notebook):\n" + "\n".join(sorted(baseline)) + "\nquickstart:\n" + "\n".join(seen) + "\n")
+
+
+def test_canvases_are_present_sized_and_not_blank(page):
+    _, pg, _, out = page
+    canvases = _canvases(pg)
+    assert canvases.count() == 2
+    for i in range(2):
+        box = canvases.nth(i).bounding_box()
+        assert abs(box["width"] - CANVAS[0]) <= 2 and abs(box["height"] - CANVAS[1]) <= 2, box
+    for shot in _shots(pg, out, "initial"):
+        assert shot.std() > 10, "a 3D canvas looks blank"
+        # the shape covers a good part of the canvas (framed, not a speck)
+        covered = np.mean(np.abs(shot - shot[0, 0]).sum(axis=2) > 30)
+        assert 0.08 < covered < 0.9, covered
+
+
+def test_singular_value_plot_is_shown(page):
+    _, pg, _, _ = page
+    sizes = pg.evaluate("() => Array.from(document.querySelectorAll('.jupyter-widgets img')).map(i => [i.naturalWidth, i.naturalHeight])")
+    assert any(w >= 300 and h >= 200 for w, h in sizes), sizes
+
+
+def test_next_indicator_and_global_view_change_both_canvases(page):
+    _, pg, _, out = page
+    before = _shots(pg, out, "before")
+    after = _click_and_wait(pg, pg.get_by_role("button", name="▶").first, before, out, "next")
+    for a, b in zip(after, before):
+        assert np.abs(a - b).mean() > 0.5, "colours did not change after ▶"
+    glob = _click_and_wait(pg, pg.get_by_text("global view (XYZ colour transfer)").first, after, out, "global")
+    for a, b in zip(glob, after):
+        assert np.abs(a - b).mean() > 0.5, "colours did not change for the global view"
