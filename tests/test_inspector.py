@@ -126,3 +126,40 @@ def test_save_png(tmp_path, demo):
     _, ins = demo
     ins.save_png(tmp_path / "fig.png")
     assert (tmp_path / "fig.png").stat().st_size > 10_000
+
+
+def test_from_files_and_from_analysis(tmp_path):
+    d = datasets.demo_pair(subdivisions=2)
+    for name, shape in (("m.off", d.source), ("n.off", d.target)):
+        with open(tmp_path / name, "w") as fh:
+            fh.write(f"OFF\n{shape.n_vertices} {shape.n_faces} 0\n")
+            fh.writelines(" ".join(f"{x:.17g}" for x in p) + "\n" for p in shape.vertices)
+            fh.writelines(f"3 {a} {b} {c}\n" for a, b, c in shape.faces)
+    mw.save_map(tmp_path / "t.txt", d.map, base=1)
+    ins = mw.MapInspector.from_files(tmp_path / "m.off", tmp_path / "n.off", tmp_path / "t.txt", base=1, k=10, k_max=20)
+    np.testing.assert_array_equal(ins.analysis.map, d.map)
+    a = mw.analyze_map(d.source, d.target, d.map, k=12)
+    ins2 = mw.MapInspector(a)
+    assert ins2.analysis.k == 12 and ins2.k_slider.max == 12
+    with pytest.raises(TypeError, match="needs the target shape and the map"):
+        mw.MapInspector(d.source)
+
+
+def test_measure_change_resolves_bases(demo):
+    d, ins = demo
+    before = ins.analysis.singular_values.copy()
+    ins.measure_menu.value = "hks"
+    assert ins.status.value == ""
+    assert ins._full.measure == ("hks", "hks")
+    assert not np.allclose(ins.analysis.singular_values, before)
+    ins.measure_menu.value = "area"
+    np.testing.assert_allclose(ins.analysis.singular_values, before, atol=1e-10)
+
+
+def test_cameras_are_linked_and_can_be_unlinked(demo):
+    _, ins = demo
+    assert ins.link_cameras.value and len(ins._links) == 3
+    ins.link_cameras.value = False
+    assert ins._links == []
+    ins.link_cameras.value = True
+    assert len(ins._links) == 3
