@@ -163,3 +163,19 @@ def test_cameras_are_linked_and_can_be_unlinked(demo):
     assert ins._links == []
     ins.link_cameras.value = True
     assert len(ins._links) == 3
+
+
+def test_collection_inspector_shows_the_most_distorting_map():
+    shape, _ = datasets.creature(2)
+    n = shape.n_vertices
+    ident = np.arange(n)
+    bad, _ = datasets.collapse_patch(shape, ident, int(np.argmax(shape.vertices[:, 0])), 0.4, int(np.argmin(shape.vertices[:, 0])))
+    ins = mw.CollectionInspector([shape, shape, shape], shape, [ident, bad, ident], k=10, k_source=60)
+    assert ins.selected_map == 1 == ins.collection.most_distorting(0)
+    view = ins.source_view(1)
+    assert ins.source_box.children == (view.renderer,)
+    np.testing.assert_array_equal(view.colors.array, ins.target_view.colors.array[bad])
+    ins.map_menu.value = 2
+    assert ins.selected_map == 2 and ins.source_box.children == (ins.source_view(2).renderer,)
+    assert ins.status.value == "" and "\n" not in repr(ins)
+    assert len(ins.bars.value) > 1000

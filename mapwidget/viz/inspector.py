@@ -18,12 +18,37 @@ from .colors import DEFAULT_CMAP, shared_range, to_rgb, xyz_colors
 from .plot import SingularValuePlot, colorbar_png
 from .scene import ShapeView
 
-__all__ = ["MapInspector"]
+__all__ = ["MapInspector", "CollectionInspector"]
 
 CMAPS = ("RdBu_r", "coolwarm", "viridis", "magma", "PiYG")
 
 
-class MapInspector:
+class _Widgets:
+    """What both inspectors share: display, and callbacks that report errors in place."""
+
+    widget = None
+    status = None
+
+    def _ipython_display_(self):
+        from IPython.display import display
+
+        display(self.widget)
+
+    def _guard(self, fn):
+        """Run a callback; show any error in the widget instead of losing it in a log."""
+
+        def run(*args):
+            try:
+                fn(*args)
+                self.status.value = ""
+            except Exception as exc:  # shown to the user, widget stays usable
+                detail = html.escape("".join(traceback.format_exception_only(type(exc), exc)).strip())
+                self.status.value = f"<div style='color:#b00020'><b>error:</b> {detail}</div>"
+
+        return run
+
+
+class MapInspector(_Widgets):
     """Interactive inspector of a map ``T: M → N`` (source left, target right).
 
     Parameters
@@ -126,12 +151,6 @@ class MapInspector:
         """Inspector for meshes and a map read from files (see :func:`mapwidget.load_map`)."""
         return cls(load_shape(source_path), load_shape(target_path), load_map(map_path, base=base), **kwargs)
 
-    # -- display -------------------------------------------------------------------
-    def _ipython_display_(self):
-        from IPython.display import display
-
-        display(self.widget)
-
     def __repr__(self):
         a = self.analysis
         return f"<MapInspector {a.source.name or 'source'} -> {a.target.name or 'target'}, k={a.k}, {self.end.value} #{self.index.value}>"
@@ -142,19 +161,6 @@ class MapInspector:
         """Position of the shown singular vector in the descending order (0-based)."""
         i = self.index.value - 1
         return i if self.end.value == "stretch" else self.analysis.k - 1 - i
-
-    def _guard(self, fn):
-        """Run a callback; show any error in the widget instead of losing it in a log."""
-
-        def run(*args):
-            try:
-                fn(*args)
-                self.status.value = ""
-            except Exception as exc:  # shown to the user, widget stays usable
-                detail = html.escape("".join(traceback.format_exception_only(type(exc), exc)).strip())
-                self.status.value = f"<div style='color:#b00020'><b>error:</b> {detail}</div>"
-
-        return run
 
     def _step(self, delta):
         self.index.value = int(np.clip(self.index.value + delta, 1, self.analysis.k))
@@ -255,3 +261,105 @@ class MapInspector:
         from .static import plot_analysis
 
         return plot_analysis(self.analysis, index=self.selected_index, cmap=self.cmap_menu.value, path=path, **kwargs)
+
+
+class CollectionInspector(_Widgets):
+    """The functions a whole collection of maps distorts most (paper §5.1).
+
+    The target (right) shows joint function ``w_j``; the source beside it is the
+    map that distorts ``w_j`` most (or any map chosen), showing ``w_j ∘ T_i``;
+    a bar chart ranks the maps by ``‖C_i V_j‖``.
+
+    Parameters
+    ----------
+    sources : sequence of Shape-like, or a CollectionAnalysis
+    target : Shape-like, optional
+    maps : sequence of int arrays, optional
+    k : int
+    **analysis_kwargs
+        Passed to :func:`mapwidget.analyze_collection`.
+    """
+
+    def __init__(self, sources, target=None, maps=None, k=30, width=400, height=360, cmap=DEFAULT_CMAP, **analysis_kwargs):
+        import ipywidgets as w
+
+        from ..analysis import CollectionAnalysis, analyze_collection
+
+        if isinstance(sources, CollectionAnalysis):
+            self.collection = sources
+        else:
+            if target is None or maps is None:
+                raise TypeError("CollectionInspector(sources, target, maps, ...) needs the target and the maps, or a CollectionAnalysis")
+            self.collection = analyze_collection(sources, target, maps, k=k, **analysis_kwargs)
+        c = self.collection
+        self._size = (width, height)
+        self.target_view = ShapeView(c.target, width, height)
+        self._source_views = {}
+        self.function = w.IntSlider(value=1, min=1, max=c.k, description="function", continuous_update=False)
+        names = [(f"{i}: {s.name or 'source'}", i) for i, s in enumerate(c.sources)]
+        self.map_menu = w.Dropdown(options=[("most distorting", -1)] + names, value=-1, description="source")
+        self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
+        self.source_box = w.Box()
+        self.bars = w.Image(format="png", layout=w.Layout(width="360px"))
+        self.readout = w.HTML()
+        self.status = w.HTML()
+        for control in (self.function, self.map_menu, self.cmap_menu):
+            control.observe(self._guard(self._redraw), names="value")
+        views = w.HBox([self.source_box, self.target_view.renderer])
+        self.widget = w.VBox([views, w.HBox([w.VBox([self.function, self.map_menu, self.cmap_menu, self.readout]), self.bars]), self.status])
+        self._redraw()
+
+    def __repr__(self):
+        c = self.collection
+        return f"<CollectionInspector {c.n_maps} maps -> {c.target.name or 'target'}, k={c.k}, function #{self.function.value}>"
+
+    @property
+    def selected_map(self):
+        j = self.function.value - 1
+        return self.collection.most_distorting(j) if self.map_menu.value == -1 else int(self.map_menu.value)
+
+    def source_view(self, i):
+        if i not in self._source_views:
+            self._source_views[i] = ShapeView(self.collection.sources[i], *self._size)
+        return self._source_views[i]
+
+    def _redraw(self, change=None):
+        c = self.collection
+        j = self.function.value - 1
+        i = self.selected_map
+        w_n = c.target_functions[:, j]
+        w_m = w_n[c.maps[i]]
+        vmin, vmax = shared_range(w_m, w_n)
+        view = self.source_view(i)
+        view.set_colors(to_rgb(w_m, vmin, vmax, self.cmap_menu.value))
+        self.target_view.set_colors(to_rgb(w_n, vmin, vmax, self.cmap_menu.value))
+        self.source_box.children = (view.renderer,)
+        self.bars.value = _bar_png(c.block_norms[:, j], i, [s.name or str(n) for n, s in enumerate(c.sources)], j)
+        self.readout.value = (
+            f"joint function w<sub>{j + 1}</sub>: s = {c.singular_values[j]:.3f}<br>"
+            f"shown: map {i} ({html.escape(c.sources[i].name or '')}), ‖C<sub>i</sub> V<sub>j</sub>‖ = {c.block_norms[i, j]:.3f}<br>"
+            f"colour range [{vmin:.3g}, {vmax:.3g}], shared by both shapes"
+        )
+
+
+def _bar_png(norms, selected, names, j, width=360, height=260):
+    from matplotlib.figure import Figure
+
+    from .plot import png_bytes
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = Figure(figsize=(width / 100, height / 100), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    colors = ["tab:orange" if n == selected else "0.6" for n in range(len(norms))]
+    ax.bar(np.arange(len(norms)), norms, color=colors)
+    ax.axhline(1.0, color="0.3", ls="--", lw=1)
+    ax.set_xticks(np.arange(len(norms)))
+    ax.set_xticklabels([str(n) for n in range(len(norms))], fontsize=7)
+    ax.set_xlabel("map i")
+    ax.set_ylabel(f"‖C_i V_{j + 1}‖")
+    ax.set_title("how much each map distorts this function", fontsize=9)
+    fig.tight_layout()
+    fig.canvas.draw()
+    return png_bytes(np.asarray(fig.canvas.buffer_rgba())[..., :3])
