@@ -212,3 +212,54 @@ def test_next_indicator_and_global_view_change_both_canvases(page):
     glob = _click_and_wait(pg, pg.get_by_text("global view (XYZ colour transfer)").first, after, out, "global")
     for a, b in zip(glob, after):
         assert np.abs(a - b).mean() > 0.5, "colours did not change for the global view"
+
+
+def _drag(pg, canvas, dx=90):
+    box = canvas.bounding_box()
+    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    pg.mouse.move(x, y)
+    pg.mouse.down()
+    pg.mouse.move(x + dx, y + 10, steps=10)
+    pg.mouse.up()
+    pg.wait_for_timeout(1500)
+
+
+def test_linked_cameras_move_together_and_unlink(page):
+    _, pg, _, out = page
+    canvases = _canvases(pg)
+    canvases.nth(0).scroll_into_view_if_needed()
+    before = _shots(pg, out, "before-drag")
+    _drag(pg, canvases.nth(0))
+    after = _shots(pg, out, "linked-drag")
+    assert np.abs(after[0] - before[0]).mean() > 0.5, "dragging did not rotate the source view"
+    assert np.abs(after[1] - before[1]).mean() > 0.5, "the linked target view did not follow"
+    # both views still show their shape, seen from the same new side
+    masks = [np.abs(s - s[0, 0]).sum(axis=2) > 30 for s in after]
+    assert all(0.05 < m.mean() < 0.9 for m in masks), [m.mean() for m in masks]
+    iou = (masks[0] & masks[1]).sum() / (masks[0] | masks[1]).sum()
+    assert iou > 0.4, iou
+    pg.get_by_text("link cameras").first.click()
+    pg.wait_for_timeout(1500)
+    before = _shots(pg, out, "before-unlinked")
+    _drag(pg, canvases.nth(0), dx=-120)
+    after = _shots(pg, out, "unlinked-drag")
+    assert np.abs(after[0] - before[0]).mean() > 0.5
+    assert np.abs(after[1] - before[1]).mean() < 0.05, "the target moved although the cameras are unlinked"
+    assert (np.abs(after[1] - after[1][0, 0]).sum(axis=2) > 30).mean() > 0.05, "the target view is empty"
+
+
+def test_double_click_picks_a_vertex(page):
+    _, pg, _, out = page
+    canvas = _canvases(pg).nth(0)
+    shot = _shots(pg, out, "before-pick")[0]
+    # double-click on a pixel of the shape (not the background)
+    mask = np.abs(shot - shot[0, 0]).sum(axis=2) > 30
+    ys, xs = np.nonzero(mask)
+    k = len(xs) // 2
+    box = canvas.bounding_box()
+    scale = box["width"] / shot.shape[1]
+    pg.mouse.dblclick(box["x"] + xs[k] * scale, box["y"] + ys[k] * scale)
+    pg.wait_for_function("() => document.body.innerText.includes('vertex x =')", timeout=30_000)
+    text = pg.locator("body").inner_text()
+    assert "local area ratio" in text
+    pg.screenshot(path=str(out / "picked.png"), full_page=True)

@@ -158,11 +158,17 @@ def test_measure_change_resolves_bases(demo):
 
 def test_cameras_are_linked_and_can_be_unlinked(demo):
     _, ins = demo
-    assert ins.link_cameras.value and len(ins._links) == 3
+    a, b = ins.source_view.camera, ins.target_view.camera
+    assert ins.link_cameras.value
+    a.position = (0.0, 0.5, 3.0)  # as the front end reports after a rotation
+    assert tuple(b.position) == (0.0, 0.5, 3.0)
+    b.quaternion = (0.0, 0.1, 0.0, 0.995)
+    assert tuple(a.quaternion) == (0.0, 0.1, 0.0, 0.995)
     ins.link_cameras.value = False
-    assert ins._links == []
-    ins.link_cameras.value = True
-    assert len(ins._links) == 3
+    a.position = (1.0, 0.0, 3.0)
+    assert tuple(b.position) == (0.0, 0.5, 3.0)
+    ins.link_cameras.value = True  # relinking starts from the source's pose
+    assert tuple(b.position) == (1.0, 0.0, 3.0)
 
 
 def test_collection_inspector_shows_the_most_distorting_map():

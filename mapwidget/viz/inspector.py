@@ -118,6 +118,7 @@ class MapInspector(_Widgets):
         self.readout = w.HTML()
         self.status = w.HTML()
         self._links = []
+        self._syncing = False
 
         self.index.observe(self._guard(self._on_selection), names="value")
         self.end.observe(self._guard(self._on_selection), names="value")
@@ -184,16 +185,33 @@ class MapInspector(_Widgets):
         self._redraw()
 
     def _on_link(self, change=None):
-        import ipywidgets as w
-
-        for link in self._links:
-            link.unlink()
+        a, b = self.source_view.camera, self.target_view.camera
+        for cam, handler in self._links:
+            cam.unobserve(handler, names=["position", "quaternion"])
         self._links = []
-        if self.link_cameras.value:
-            a, b = self.source_view, self.target_view
-            b.camera.position = a.camera.position
-            b.camera.quaternion = a.camera.quaternion
-            self._links = [w.jslink((a.camera, name), (b.camera, name)) for name in ("position", "quaternion", "up")]
+        if not self.link_cameras.value:
+            return
+        b.position, b.quaternion = a.position, a.quaternion
+
+        # The front end reports a camera's pose when a rotation or zoom ends; the
+        # other camera is given the same pose. (A front-end jslink of the poses
+        # leaves the second view blank with pythreejs 2.4.2.)
+        def follow(src, dst):
+            def handler(change):
+                if self._syncing:
+                    return
+                self._syncing = True
+                try:
+                    with dst.hold_sync():
+                        dst.position, dst.quaternion = src.position, src.quaternion
+                finally:
+                    self._syncing = False
+
+            src.observe(handler, names=["position", "quaternion"])
+            self._links.append((src, handler))
+
+        follow(a, b)
+        follow(b, a)
 
     def _on_pick(self, change):
         picker = self.source_view.picker

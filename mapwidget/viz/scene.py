@@ -1,8 +1,8 @@
 """pythreejs views of one shape: geometry sent once, colours updated in place.
 
 Each shape is drawn in its own unit frame (centred, scaled to radius 1), so two
-cameras with the same position frame their own shape; that is what lets the
-inspector link cameras with a plain front-end link. Normals are computed here
+cameras with the same pose frame their own shape; that is what lets the
+inspector link two views with a plain front-end link of the camera poses. Normals are computed here
 (pythreejs' ``computeVertexNormals`` call fails in JupyterLab), and every array
 is sent as float32/uint32/uint8 so that pythreejs neither casts nor warns.
 """
@@ -89,13 +89,16 @@ class ShapeView:
             material=p3.MeshLambertMaterial(color="#111111"),
             visible=False,
         )
-        # A hemisphere light riding on the camera shades the surface by how it
-        # faces the viewer. Shadow-casting lights (directional, point, spot) are
-        # avoided: creating one makes pythreejs 2.4.2 log "Error setting state:
-        # t.on is not a function" in JupyterLab 4 (their `shadow` sub-object).
-        key_light = p3.HemisphereLight(color="#ffffff", groundColor="#111111", intensity=0.95, position=[0.2, 1.0, 0.35])
-        self.camera = p3.PerspectiveCamera(position=camera_position(), up=[0, 1, 0], fov=FOV, aspect=width / height, near=0.05, far=50, children=[key_light])
-        self.scene = p3.Scene(children=[self.mesh, self.marker, self.camera, p3.AmbientLight(color="white", intensity=0.12)], background=background)
+        # Hemisphere light from above plus a little ambient: the surface shades
+        # by how it faces up. Shadow-casting lights (directional, point, spot)
+        # are avoided: creating one makes pythreejs 2.4.2 log "Error setting
+        # state: t.on is not a function" in JupyterLab 4 (their `shadow` object).
+        lights = [
+            p3.HemisphereLight(color="#ffffff", groundColor="#1a1a1a", intensity=0.95, position=[0.2, 1.0, 0.35]),
+            p3.AmbientLight(color="white", intensity=0.15),
+        ]
+        self.camera = p3.PerspectiveCamera(position=camera_position(), up=[0, 1, 0], fov=FOV, aspect=width / height, near=0.05, far=50)
+        self.scene = p3.Scene(children=[self.mesh, self.marker, *lights], background=background)
         self.orbit = p3.OrbitControls(controlling=self.camera)
         controls = [self.orbit]
         self.picker = None
