@@ -73,6 +73,15 @@ def server(request, tmp_path_factory):
         pytest.fail(f"jupyter {module} did not start: {(root / 'server.log').read_text()[-2000:]}")
     if proc.poll() is not None:
         pytest.fail(f"jupyter {module} exited: {(root / 'server.log').read_text()[-2000:]}")
+    data = os.environ.get("MAPWIDGET_DATA")
+    if data and Path(data).is_dir():
+        real = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
+            "import mapwidget as mw\n"
+            f"d = {str(Path(data).resolve() / 'tiny')!r}\n"
+            "mw.MapInspector.from_files(d + '/tiny_lion_ref.off', d + '/tiny_cat_ref.off', d + '/tiny_lion2cat.txt', k=20, k_max=30)"
+        )])
+        real.metadata["kernelspec"] = empty.metadata["kernelspec"]
+        nbformat.write(real, root / "real_pair.ipynb")
     if request.param == "lab":
         # separate workspaces, so that neither page restores the other's tabs
         url, baseline_url = f"{base}/lab/workspaces/quickstart/tree/quickstart.ipynb", f"{base}/lab/workspaces/baseline/tree/baseline.ipynb"
@@ -85,6 +94,21 @@ def server(request, tmp_path_factory):
     except subprocess.TimeoutExpired:
         proc.kill()
     log.close()
+
+
+def _launch(p):
+    return p.chromium.launch(
+        executable_path=CHROMIUM,
+        headless=True,
+        args=["--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"],
+    )
+
+
+def _shape_mask(shot):
+    """Pixels that differ from the background (taken a few pixels in from the corners)."""
+    corners = np.array([shot[5, 5], shot[5, -6], shot[-6, 5], shot[-6, -6]])
+    background = np.median(corners, axis=0)
+    return np.abs(shot - background).sum(axis=2) > 30
 
 
 def _image(png_bytes):
@@ -113,11 +137,7 @@ def page(server):
     out.mkdir(parents=True, exist_ok=True)
     errors = []
     with sync_playwright() as p:
-        browser = p.chromium.launch(
-            executable_path=CHROMIUM,
-            headless=True,
-            args=["--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"],
-        )
+        browser = _launch(p)
         # Notebook 7.6 raises "Cannot read properties of undefined (reading
         # 'schema')" on every page, an empty notebook included; what the front end
         # reports on a widget-free notebook is its own and is subtracted below.
@@ -141,7 +161,7 @@ def page(server):
         pg.wait_for_function(_kernel_idle_js(), timeout=180_000)
         pg.wait_for_timeout(3000)  # let WebGL draw
         pg.screenshot(path=str(out / "page.png"), full_page=True)
-        yield front_end, pg, errors, out
+        yield front_end, pg, errors, out, browser
         browser.close()
 
 
@@ -172,7 +192,7 @@ def _click_and_wait(pg, locator, before, out, tag):
 
 
 def test_no_widget_errors(page):
-    _, pg, errors, _ = page
+    _, pg, errors, _, _ = page
     text = pg.locator("body").inner_text()
     for bad in BAD_TEXT:
         assert bad not in text
@@ -184,7 +204,7 @@ def test_no_widget_errors(page):
 
 
 def test_canvases_are_present_sized_and_not_blank(page):
-    _, pg, _, out = page
+    _, pg, _, out, _ = page
     canvases = _canvases(pg)
     assert canvases.count() == 2
     for i in range(2):
@@ -193,18 +213,18 @@ def test_canvases_are_present_sized_and_not_blank(page):
     for shot in _shots(pg, out, "initial"):
         assert shot.std() > 10, "a 3D canvas looks blank"
         # the shape covers a good part of the canvas (framed, not a speck)
-        covered = np.mean(np.abs(shot - shot[0, 0]).sum(axis=2) > 30)
+        covered = _shape_mask(shot).mean()
         assert 0.08 < covered < 0.9, covered
 
 
 def test_singular_value_plot_is_shown(page):
-    _, pg, _, _ = page
+    _, pg, _, _, _ = page
     sizes = pg.evaluate("() => Array.from(document.querySelectorAll('.jupyter-widgets img')).map(i => [i.naturalWidth, i.naturalHeight])")
     assert any(w >= 300 and h >= 200 for w, h in sizes), sizes
 
 
 def test_next_indicator_and_global_view_change_both_canvases(page):
-    _, pg, _, out = page
+    _, pg, _, out, _ = page
     before = _shots(pg, out, "before")
     after = _click_and_wait(pg, pg.get_by_role("button", name="▶").first, before, out, "next")
     for a, b in zip(after, before):
@@ -225,7 +245,7 @@ def _drag(pg, canvas, dx=90):
 
 
 def test_linked_cameras_move_together_and_unlink(page):
-    _, pg, _, out = page
+    _, pg, _, out, _ = page
     canvases = _canvases(pg)
     canvases.nth(0).scroll_into_view_if_needed()
     before = _shots(pg, out, "before-drag")
@@ -234,7 +254,7 @@ def test_linked_cameras_move_together_and_unlink(page):
     assert np.abs(after[0] - before[0]).mean() > 0.5, "dragging did not rotate the source view"
     assert np.abs(after[1] - before[1]).mean() > 0.5, "the linked target view did not follow"
     # both views still show their shape, seen from the same new side
-    masks = [np.abs(s - s[0, 0]).sum(axis=2) > 30 for s in after]
+    masks = [_shape_mask(s) for s in after]
     assert all(0.05 < m.mean() < 0.9 for m in masks), [m.mean() for m in masks]
     iou = (masks[0] & masks[1]).sum() / (masks[0] | masks[1]).sum()
     assert iou > 0.4, iou
@@ -245,15 +265,15 @@ def test_linked_cameras_move_together_and_unlink(page):
     after = _shots(pg, out, "unlinked-drag")
     assert np.abs(after[0] - before[0]).mean() > 0.5
     assert np.abs(after[1] - before[1]).mean() < 0.05, "the target moved although the cameras are unlinked"
-    assert (np.abs(after[1] - after[1][0, 0]).sum(axis=2) > 30).mean() > 0.05, "the target view is empty"
+    assert _shape_mask(after[1]).mean() > 0.05, "the target view is empty"
 
 
 def test_double_click_picks_a_vertex(page):
-    _, pg, _, out = page
+    _, pg, _, out, _ = page
     canvas = _canvases(pg).nth(0)
     shot = _shots(pg, out, "before-pick")[0]
     # double-click on a pixel of the shape (not the background)
-    mask = np.abs(shot - shot[0, 0]).sum(axis=2) > 30
+    mask = _shape_mask(shot)
     ys, xs = np.nonzero(mask)
     k = len(xs) // 2
     box = canvas.bounding_box()
@@ -263,3 +283,27 @@ def test_double_click_picks_a_vertex(page):
     text = pg.locator("body").inner_text()
     assert "local area ratio" in text
     pg.screenshot(path=str(out / "picked.png"), full_page=True)
+
+
+def test_real_pair_renders(server, page, data):
+    """The tiny lion -> cat pair from MAPWIDGET_DATA, read from files, in the same front end."""
+    front_end, url, _ = server
+    browser = page[4]
+    url = url.replace("quickstart", "real_pair")
+    out = ARTIFACTS / front_end
+    pg = browser.new_page(viewport={"width": 1400, "height": 1400})
+    pg.goto(url)
+    pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
+    pg.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+    pg.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 2", timeout=180_000)
+    pg.wait_for_function(_kernel_idle_js(), timeout=180_000)
+    pg.wait_for_timeout(3000)
+    shots = _shots(pg, out, "real-pair")
+    text = pg.locator("body").inner_text()
+    pg.close()
+    for bad in BAD_TEXT:
+        assert bad not in text
+    for shot in shots:
+        covered = _shape_mask(shot).mean()
+        assert shot.std() > 10 and 0.05 < covered < 0.9, covered
+    assert "tiny_lion_ref" in text and "tiny_cat_ref" in text

@@ -185,3 +185,16 @@ def test_collection_inspector_shows_the_most_distorting_map():
     assert ins.selected_map == 2 and ins.source_box.children == (ins.source_view(2).renderer,)
     assert ins.status.value == "" and "\n" not in repr(ins)
     assert len(ins.bars.value) > 1000
+
+
+def test_camera_looks_at_the_shape():
+    from scipy.spatial.transform import Rotation
+
+    from mapwidget.viz.scene import camera_position, look_at_quaternion
+
+    pos = np.array(camera_position())
+    q = look_at_quaternion(pos)
+    forward = Rotation.from_quat(q).apply([0.0, 0.0, -1.0])
+    np.testing.assert_allclose(forward, -pos / np.linalg.norm(pos), atol=1e-12)
+    up = Rotation.from_quat(q).apply([0.0, 1.0, 0.0])
+    assert up[1] > 0.9  # upright

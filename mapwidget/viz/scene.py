@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ShapeView", "vertex_normals", "unit_frame", "VIEW"]
+__all__ = ["ShapeView", "vertex_normals", "unit_frame", "look_at_quaternion", "camera_position", "VIEW"]
 
 #: Default viewing direction in the unit frame: front, a little right and above,
 #: y up (the convention of most mesh files and of the demo data).
@@ -23,6 +23,23 @@ def camera_position(direction=VIEW, fov=FOV, margin=1.08):
     """A camera position that frames the unit sphere (the shape's bounding radius)."""
     d = np.asarray(direction, dtype=np.float64)
     return (d / np.linalg.norm(d) * margin / np.sin(np.radians(fov) / 2)).tolist()
+
+
+def look_at_quaternion(position, up=(0.0, 1.0, 0.0)):
+    """three.js quaternion (x, y, z, w) of a camera at ``position`` looking at the origin.
+
+    A three.js camera looks down its local -z axis; without this it would face
+    -z until the orbit controls first move it, and show the shape off-centre.
+    """
+    z = np.asarray(position, dtype=np.float64)
+    z = z / np.linalg.norm(z)
+    x = np.cross(up, z)
+    x = x / np.linalg.norm(x)
+    y = np.cross(z, x)
+    from scipy.spatial.transform import Rotation
+
+    qx, qy, qz, qw = Rotation.from_matrix(np.column_stack([x, y, z])).as_quat()
+    return (float(qx), float(qy), float(qz), float(qw))
 
 
 def vertex_normals(vertices, faces):
@@ -97,7 +114,8 @@ class ShapeView:
             p3.HemisphereLight(color="#ffffff", groundColor="#1a1a1a", intensity=0.95, position=[0.2, 1.0, 0.35]),
             p3.AmbientLight(color="white", intensity=0.15),
         ]
-        self.camera = p3.PerspectiveCamera(position=camera_position(), up=[0, 1, 0], fov=FOV, aspect=width / height, near=0.05, far=50)
+        position = camera_position()
+        self.camera = p3.PerspectiveCamera(position=position, quaternion=look_at_quaternion(position), up=[0, 1, 0], fov=FOV, aspect=width / height, near=0.05, far=50)
         self.scene = p3.Scene(children=[self.mesh, self.marker, *lights], background=background)
         self.orbit = p3.OrbitControls(controlling=self.camera)
         controls = [self.orbit]
