@@ -15,7 +15,7 @@ import numpy as np
 from . import cache as _cache
 from .measures import vertex_measure
 from .progress import progress_bar
-from .shape import MeshWarning, Shape, as_shape
+from .shape import MeshWarning, as_shape
 from .solvers import SOLVERS, fix_signs, max_k, resolve_solver, sign_flips, solve_eigenproblem
 
 __all__ = ["LaplaceBasis", "laplace_basis", "solve_eigenproblem", "SOLVERS", "fix_signs", "sign_flips"]

@@ -1,7 +1,6 @@
 """Property-based tests (hypothesis) on random small meshes and maps."""
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
