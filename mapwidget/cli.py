@@ -38,7 +38,7 @@ def _demo(args):
     lo = a.shrink(3).target_functions
     print("planted defects, found by the indicators (area under ROC, 1 = perfect):")
     print(f"  target_patch_destination<- top stretch w_1     : {detection_auc(hi, d.masks['target_patch_destination']):.3f}")
-    for j, name in [(0, "target_patch_true_image"), (1, "target_inflated")]:
+    for name in ("target_patch_true_image", "target_inflated"):
         best = max(detection_auc(np.abs(lo[:, i]), d.masks[name]) for i in range(lo.shape[1]))
         print(f"  {name:<24}<- best of 3 shrink |w| : {best:.3f}")
     if args.output:

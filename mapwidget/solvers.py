@@ -365,25 +365,25 @@ def _verify(W, mass, found, checkpoints, band, extra=()):
     pairs it already has, which brings the missing copies forward.
     """
     extra = np.asarray(extra)
+
+    def count_below(sigma):
+        return int(np.count_nonzero(found.vals() < sigma)) + int(np.count_nonzero(extra < sigma))
+
     for sigma, below, bnd in checkpoints:
         for attempt in range(4):
-            vals = found.vals()
-            have = int(np.count_nonzero(vals < sigma)) + int(np.count_nonzero(extra < sigma))
+            have = count_below(sigma)
             if have == below:
                 break
             if have > below:
                 raise RuntimeError(f"spectrum slicing found {have} eigenvalues below {sigma:.6g} but the inertia count is {below}")
-            _, vecs = found.sorted()
-            near = (np.sort(vals) > bnd.lo) & (np.sort(vals) < bnd.hi)
+            vals, vecs = found.sorted()
+            near = (vals > bnd.lo) & (vals < bnd.hi)
             new_vals, new_vecs, _, _ = _eigsh_band(W, mass, min(band, W.shape[0] - 1 - int(near.sum())), sigma, deflate=vecs[:, near])
             keep = (new_vals > bnd.lo) & (new_vals < min(bnd.hi, vals.max()))
             if not keep.any():
                 break
             found.add(new_vals[keep], new_vecs[:, keep])
-        else:
-            pass
-        vals = found.vals()
-        have = int(np.count_nonzero(vals < sigma)) + int(np.count_nonzero(extra < sigma))
+        have = count_below(sigma)
         if have != below:
             raise RuntimeError(
                 f"spectrum slicing could not account for all eigenvalues below {sigma:.6g} "

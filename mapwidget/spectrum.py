@@ -16,7 +16,7 @@ from . import cache as _cache
 from .measures import vertex_measure
 from .progress import progress_bar
 from .shape import MeshWarning, as_shape
-from .solvers import SOLVERS, fix_signs, max_k, resolve_solver, sign_flips, solve_eigenproblem
+from .solvers import SOLVERS, fix_signs, max_k, residuals, resolve_solver, sign_flips, solve_eigenproblem
 
 __all__ = ["LaplaceBasis", "laplace_basis", "solve_eigenproblem", "SOLVERS", "fix_signs", "sign_flips"]
 
@@ -76,10 +76,7 @@ class LaplaceBasis:
 
     def residuals(self, stiffness):
         """``‖Wφ − λFφ‖ / (‖Fφ‖ max(1, λ))`` for each pair, ``(k,)`` ndarray."""
-        phi = self.eigenvectors
-        fphi = self.mass[:, None] * phi
-        r = stiffness @ phi - fphi * self.eigenvalues
-        return np.linalg.norm(r, axis=0) / (np.linalg.norm(fphi, axis=0) * np.maximum(1.0, np.abs(self.eigenvalues)))
+        return residuals(stiffness, self.mass, self.eigenvalues, self.eigenvectors)
 
 
 def laplace_basis(shape, k, measure="area", normalize=True, solver="auto", cache=True, progress=None, hks_time=None):
