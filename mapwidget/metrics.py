@@ -141,8 +141,11 @@ def geodesic_error(target, t, t_true, mask=None, units="edges", n_samples=None, 
     target = as_shape(target, "target")
     n_source = len(np.asarray(t))
     t = check_map(t, n_source, target.n_vertices, warn_coverage=False)
-    t_true = check_map(t_true, n_source, target.n_vertices, name="ground truth", warn_coverage=False)
     idx = np.arange(n_source) if mask is None else np.flatnonzero(np.asarray(mask, dtype=bool))
+    # only the entries under the mask are ground truth (map_from_vts leaves -1 elsewhere)
+    t_true = np.asarray(t_true).copy()
+    t_true[np.setdiff1d(np.arange(n_source), idx)] = 0
+    t_true = check_map(t_true, n_source, target.n_vertices, name="ground truth", warn_coverage=False)
     if n_samples is not None and n_samples < idx.size:
         idx = np.sort(np.random.default_rng(seed).choice(idx, size=n_samples, replace=False))
     truth = t_true[idx]

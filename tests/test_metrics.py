@@ -70,3 +70,16 @@ def test_detection_auc_values():
     assert detection_auc([1, 1, 1, 1], labels) == 0.5
     with pytest.raises(ValueError, match="both positives and negatives"):
         detection_auc([1, 2], [True, True])
+
+
+def test_geodesic_error_with_partial_ground_truth_from_vts():
+    v, f = grid(5, 5, (1.0, 1.0))
+    shape = mw.Shape(v, f)
+    truth, mask = mw.map_from_vts([1, 2, 3], [1, 2, 4], shape.n_vertices)
+    assert truth[5] == -1
+    t = np.arange(shape.n_vertices)
+    err, idx = mw.geodesic_error(shape, t, truth, mask=mask)
+    np.testing.assert_array_equal(idx, [0, 1, 2])
+    np.testing.assert_allclose(err * shape.mean_edge_length, [0.0, 0.0, 0.25])
+    with pytest.raises(ValueError, match="negative index -1"):
+        mw.geodesic_error(shape, t, truth)  # without the mask, -1 is an error
