@@ -22,13 +22,14 @@ from .metrics import (
     orthogonality_error,
     reconstruction_error,
     smoothed_area_distortion,
+    support_area,
 )
 from .shape import MapWarning, MeshWarning, Shape, as_shape, check_map
 from .spectrum import LaplaceBasis, laplace_basis
 
 __version__ = "0.1.0"
 
-_VIZ = {"MapInspector", "CollectionInspector", "plot_analysis"}
+_VIZ = {"MapInspector", "CollectionInspector", "plot_analysis", "plot_shapes"}
 
 
 def __getattr__(name):
@@ -48,6 +49,6 @@ __all__ = [
     "functional_map", "pullback",
     "analyze_map", "MapAnalysis", "Indicators", "analyze_collection", "CollectionAnalysis",
     "area_distortion", "smoothed_area_distortion", "orthogonality_error", "coverage",
-    "geodesic_error", "reconstruction_error", "detection_auc",
-    "MapInspector", "CollectionInspector", "plot_analysis",
+    "geodesic_error", "reconstruction_error", "detection_auc", "support_area",
+    "MapInspector", "CollectionInspector", "plot_analysis", "plot_shapes",
 ]

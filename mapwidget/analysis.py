@@ -190,25 +190,37 @@ class MapAnalysis:
         return MapAnalysis(self.source, self.target, self.map, self.source_basis, self.target_basis, k=k, measure=self.measure, _C_full=self._C_full)
 
     # -- map summary (paper §4.5) ----------------------------------------------
-    def reconstruct_map(self, r=None):
-        """Point-to-point map rebuilt from the rank-r summary of C.
+    def reconstruct_map(self, r=None, basis="singular"):
+        """Point-to-point map rebuilt from r functions (paper §4.5, Fig. 7).
 
-        For every function ``a`` on N, ``Φ_N[T(x)] a ≈ Φ_M[x] C a``; restricted to
-        the top r right singular vectors this reads ``Φ_N[T(x)] V_r ≈ Φ_M[x] U_r S_r``.
+        For every function ``a`` on N, ``Φ_N[T(x)] a ≈ Φ_M[x] C a``. Restricted to
+        the top r right singular vectors this reads ``Φ_N[T(x)] V_r ≈ Φ_M[x] U_r S_r``
+        (``basis="singular"``); restricted to the first r Laplace–Beltrami
+        eigenfunctions, ``Φ_N[T(x), :r] ≈ Φ_M[x] C[:, :r]`` (``basis="laplace"``).
         Each source vertex goes to the target vertex with the nearest embedding.
+        At ``r = k`` both give the same map (they differ by a rotation).
 
         Parameters
         ----------
         r : int, optional
-            Rank of the summary; default k (the plain functional-map conversion).
+            Number of functions; default k (the plain functional-map conversion).
+        basis : {"singular", "laplace"}
 
         Returns
         -------
         (n_source,) int ndarray
         """
         r = self.k if r is None else self._check_r(r)
-        target_emb = self.target_basis.eigenvectors[:, : self.k] @ self.V[:, :r]
-        source_emb = self.source_basis.eigenvectors @ (self.U[:, :r] * self.singular_values[:r])
+        phi_n = self.target_basis.eigenvectors[:, : self.k]
+        phi_m = self.source_basis.eigenvectors
+        if basis == "singular":
+            target_emb = phi_n @ self.V[:, :r]
+            source_emb = phi_m @ (self.U[:, :r] * self.singular_values[:r])
+        elif basis == "laplace":
+            target_emb = phi_n[:, :r]
+            source_emb = phi_m @ self.C[:, :r]
+        else:
+            raise ValueError(f"basis must be 'singular' or 'laplace', got {basis!r}")
         return spectral_to_pointwise(source_emb, target_emb)
 
     # -- classic measures ------------------------------------------------------

@@ -14,7 +14,28 @@ import numpy as np
 
 from .shape import Shape, as_shape
 
-__all__ = ["DemoData", "icosphere", "sphere_north_pole", "creature", "demo_pair", "collapse_patch", "geodesic_ball"]
+__all__ = ["data_path", "DemoData", "icosphere", "sphere_north_pole", "creature", "demo_pair", "collapse_patch", "geodesic_ball"]
+
+
+def data_path(*parts):
+    """Path to a file of the real-data folder ``$MAPWIDGET_DATA``, or None.
+
+    Real meshes are not shipped (their licences forbid it); notebooks and tests
+    read them from the folder named by ``MAPWIDGET_DATA`` and fall back to the
+    generated demo data when this returns None.
+
+    Examples
+    --------
+    >>> path = data_path("sumner", "cat-00.off")  # None unless the data is there
+    """
+    import os
+    from pathlib import Path
+
+    root = os.environ.get("MAPWIDGET_DATA", "").strip()
+    if not root:
+        return None
+    path = Path(root).expanduser().joinpath(*parts)
+    return path if path.exists() else None
 
 
 @dataclass

@@ -140,6 +140,13 @@ def _read_obj(path):
     return np.asarray(verts), polys
 
 
+def _as_path(path, what):
+    if path is None:
+        # datasets.data_path returns None when $MAPWIDGET_DATA lacks the file
+        raise TypeError(f"expected a {what} file path, got None (if it came from datasets.data_path, MAPWIDGET_DATA is unset or lacks the file)")
+    return Path(path)
+
+
 def load_shape(path, name=None) -> Shape:
     """Read a triangle mesh, keeping the vertex order of the file.
 
@@ -156,7 +163,7 @@ def load_shape(path, name=None) -> Shape:
     -------
     Shape
     """
-    path = Path(path)
+    path = _as_path(path, "mesh")
     if not path.exists():
         raise FileNotFoundError(f"no mesh file at {path}")
     if path.is_dir():
@@ -216,7 +223,7 @@ def load_map(path, base=0, column=0):
     -------
     (n,) int64 ndarray, 0-based
     """
-    path = Path(path)
+    path = _as_path(path, "map")
     if base not in (0, 1):
         raise ValueError(f"base must be 0 or 1, got {base!r}")
     if not path.exists():
@@ -268,7 +275,7 @@ def load_vts(path):
     -------
     (m,) int64 ndarray, still 1-based
     """
-    path = Path(path)
+    path = _as_path(path, ".vts")
     lines = _content_lines(path)
     if not lines:
         raise _fail(path, None, "the .vts file is empty")

@@ -141,26 +141,42 @@ def geodesic_error(target, t, t_true, mask=None, units="edges", n_samples=None, 
     target = as_shape(target, "target")
     n_source = len(np.asarray(t))
     t = check_map(t, n_source, target.n_vertices, warn_coverage=False)
+    idx = _sample_truth(target, t_true, n_source, mask, n_samples, seed)
+    return _errors_at(target, [t], t_true, idx)[0] / _unit(target, units), idx
+
+
+def _sample_truth(target, t_true, n_source, mask, n_samples, seed):
+    """Source vertices where the ground truth is checked and, optionally, sampled."""
     idx = np.arange(n_source) if mask is None else np.flatnonzero(np.asarray(mask, dtype=bool))
     # only the entries under the mask are ground truth (map_from_vts leaves -1 elsewhere)
     t_true = np.asarray(t_true).copy()
     t_true[np.setdiff1d(np.arange(n_source), idx)] = 0
-    t_true = check_map(t_true, n_source, target.n_vertices, name="ground truth", warn_coverage=False)
+    check_map(t_true, n_source, target.n_vertices, name="ground truth", warn_coverage=False)
     if n_samples is not None and n_samples < idx.size:
         idx = np.sort(np.random.default_rng(seed).choice(idx, size=n_samples, replace=False))
-    truth = t_true[idx]
+    return idx
+
+
+def _errors_at(target, maps, t_true, idx):
+    """(len(maps), idx.size) graph distances from ``t_true[idx]`` to each map's ``t[idx]``.
+
+    The distance rows from the true images are computed once and shared by all
+    maps, which is what makes a reconstruction curve cheap.
+    """
+    truth = np.asarray(t_true)[idx].astype(np.int64)
     uniq, inverse = np.unique(truth, return_inverse=True)
-    errors = np.empty(idx.size)
+    errors = np.empty((len(maps), idx.size))
     # rows of the distance matrix, in chunks to bound memory on large meshes
     chunk = max(1, int(2e7 // target.n_vertices))
     for start in range(0, uniq.size, chunk):
         rows = geodesic_distances(target, uniq[start : start + chunk])
         sel = (inverse >= start) & (inverse < start + chunk)
-        errors[sel] = rows[inverse[sel] - start, t[idx[sel]]]
-    return errors / _unit(target, units), idx
+        for m, t in enumerate(maps):
+            errors[m, sel] = rows[inverse[sel] - start, np.asarray(t)[idx[sel]]]
+    return errors
 
 
-def reconstruction_error(source, target, t, k=200, ranks=None, k_source=None, units="edges", n_samples=2000, seed=0, **analysis_kwargs):
+def reconstruction_error(source, target, t, k=200, ranks=None, k_source=None, basis="singular", units="edges", n_samples=2000, seed=0, **analysis_kwargs):
     """Mean geodesic error of the map rebuilt from its rank-r summary (paper §4.5, Fig. 7).
 
     Parameters
@@ -173,6 +189,9 @@ def reconstruction_error(source, target, t, k=200, ranks=None, k_source=None, un
         Ranks r to evaluate; default a spread from 1 to k.
     k_source : int, optional
         Default ``k`` (the paper's square ``k x k`` setting).
+    basis : {"singular", "laplace"} or sequence of them
+        Which r functions rebuild the map (see :meth:`MapAnalysis.reconstruct_map`).
+        With a sequence, ``errors`` gets one row per basis.
     units : {"edges", "sqrt_area"}
         Default: in units of the target's mean edge length, so 1 means "one
         edge away" on average.
@@ -182,9 +201,9 @@ def reconstruction_error(source, target, t, k=200, ranks=None, k_source=None, un
     Returns
     -------
     ranks : (m,) int ndarray
-    errors : (m,) ndarray
-        Mean error for each rank; the last rank equal to k is the plain
-        Laplace–Beltrami conversion.
+    errors : (m,) ndarray, or (len(basis), m) for a sequence of bases
+        Mean error for each rank; at the rank equal to k every basis gives the
+        plain functional-map conversion.
     """
     from .analysis import analyze_map
 
@@ -194,12 +213,45 @@ def reconstruction_error(source, target, t, k=200, ranks=None, k_source=None, un
         if ranks[-1] != k:
             ranks.append(k)
     ranks = np.asarray(sorted(set(int(r) for r in ranks)))
-    errors = []
-    for r in ranks:
-        rebuilt = analysis.reconstruct_map(int(r))
-        e, _ = geodesic_error(analysis.target, rebuilt, analysis.map, units=units, n_samples=n_samples, seed=seed)
-        errors.append(e.mean())
-    return ranks, np.asarray(errors)
+    bases = [basis] if isinstance(basis, str) else list(basis)
+    rebuilt = [analysis.reconstruct_map(int(r), basis=name) for name in bases for r in ranks]
+    idx = _sample_truth(analysis.target, analysis.map, analysis.source.n_vertices, None, n_samples, seed)
+    errors = _errors_at(analysis.target, rebuilt, analysis.map, idx).mean(axis=1) / _unit(analysis.target, units)
+    errors = errors.reshape(len(bases), ranks.size)
+    return ranks, errors[0] if isinstance(basis, str) else errors
+
+
+def support_area(w, mass, energy=0.5):
+    """Fraction of the surface that holds ``energy`` of a function's squared norm.
+
+    A measure of how localised an indicator is (paper Fig. 4): about 0.5 for a
+    constant, small for a function concentrated on a small region.
+
+    Parameters
+    ----------
+    w : (n_vertices,) ndarray
+    mass : (n_vertices,) ndarray
+        Vertex areas (or any measure) for both the norm and the area fraction.
+    energy : float in (0, 1]
+
+    Returns
+    -------
+    float in (0, 1]
+    """
+    w = np.asarray(w, dtype=float)
+    mass = np.asarray(mass, dtype=float)
+    if w.shape != mass.shape or w.ndim != 1:
+        raise ValueError(f"w {w.shape} and mass {mass.shape} must be two arrays of one value per vertex")
+    if not 0 < energy <= 1:
+        raise ValueError(f"energy must be in (0, 1], got {energy}")
+    density = w * w * mass
+    total = density.sum()
+    if not total > 0:
+        raise ValueError("w is zero everywhere: its support area is undefined")
+    # the largest contributions first: the smallest region that holds the energy
+    order = np.argsort(-density / np.maximum(mass, 1e-300), kind="stable")
+    n = int(np.searchsorted(np.cumsum(density[order]), energy * total * (1 - 1e-12))) + 1
+    return float(mass[order[:n]].sum() / mass.sum())
 
 
 def detection_auc(scores, labels):

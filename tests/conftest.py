@@ -1,8 +1,8 @@
 import os
-from pathlib import Path
 
-import numpy as np
 import pytest
+
+from helpers import data_dir
 
 # Progress bars off and a private cache for the whole test run; tests that
 # exercise the cache point MAPWIDGET_CACHE at their own folder.
@@ -17,11 +17,6 @@ os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 @pytest.fixture(autouse=True)
 def _isolated_cache(tmp_path_factory, monkeypatch):
     monkeypatch.setenv("MAPWIDGET_CACHE", str(tmp_path_factory.getbasetemp() / "cache"))
-
-
-def data_dir():
-    value = os.environ.get("MAPWIDGET_DATA")
-    return Path(value) if value else None
 
 
 @pytest.fixture(scope="session")
@@ -42,15 +37,3 @@ def tiny_lions(data):
     m = mw.load_shape(data / "tiny" / "tiny_lion_ref.off")
     n = mw.load_shape(data / "tiny" / "tiny_lion_05.off")
     return m, n
-
-
-def grid(nx=12, ny=9, size=(1.0, 0.75)):
-    """A flat rectangular triangulated grid (a mesh with boundary)."""
-    xs = np.linspace(0, size[0], nx)
-    ys = np.linspace(0, size[1], ny)
-    X, Y = np.meshgrid(xs, ys, indexing="ij")
-    v = np.stack([X.ravel(), Y.ravel(), np.zeros(X.size)], 1)
-    idx = np.arange(nx * ny).reshape(nx, ny)
-    a, b, c, d = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
-    f = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
-    return v, f

@@ -204,3 +204,24 @@ def test_collection_of_identities_has_unit_singular_values():
     ident = np.arange(shape.n_vertices)
     coll = mw.analyze_collection([shape] * 4, shape, [ident] * 4, k=10, k_source=50)
     np.testing.assert_allclose(coll.singular_values, 1.0, atol=1e-8)
+
+
+def test_laplace_and_singular_reconstructions_agree_at_full_rank():
+    d = datasets.demo_pair(subdivisions=3)
+    a = mw.analyze_map(d.source, d.target, d.map, k=30, k_source=30)
+    np.testing.assert_array_equal(a.reconstruct_map(30, basis="laplace"), a.reconstruct_map(30, basis="singular"))
+    # below full rank they use different functions and so differ
+    assert np.any(a.reconstruct_map(3, basis="laplace") != a.reconstruct_map(3, basis="singular"))
+    with pytest.raises(ValueError, match="basis must be 'singular' or 'laplace'"):
+        a.reconstruct_map(3, basis="fourier")
+
+
+def test_reconstruction_error_for_two_bases_matches_direct_errors():
+    d = datasets.demo_pair(subdivisions=3)
+    t = np.arange(d.source.n_vertices)
+    ranks, err = mw.reconstruction_error(d.source, d.target, t, k=20, ranks=[2, 20], basis=("singular", "laplace"), n_samples=None)
+    assert err.shape == (2, 2)
+    a = mw.analyze_map(d.source, d.target, t, k=20, k_source=20)
+    direct, _ = mw.geodesic_error(d.target, a.reconstruct_map(2, basis="laplace"), t)
+    assert err[1, 0] == pytest.approx(direct.mean())
+    assert err[0, 1] == pytest.approx(err[1, 1])

@@ -7,7 +7,7 @@ import pytest
 
 import mapwidget as mw
 from mapwidget import datasets
-from conftest import grid
+from helpers import grid
 
 
 @pytest.fixture(scope="module")
@@ -300,3 +300,9 @@ def test_concurrent_writers_never_leave_a_torn_entry(tmp_path):
     assert got is not None
     assert np.unique(got["x"]).size == 1 and got["x"][0] in (1.0, 2.0)
     assert not list(tmp_path.glob("*.tmp"))
+
+
+@pytest.mark.parametrize("loader", [mw.load_shape, mw.load_map, mw.load_vts])
+def test_loaders_explain_a_missing_data_path(loader):
+    with pytest.raises(TypeError, match="got None.*MAPWIDGET_DATA"):
+        loader(None)

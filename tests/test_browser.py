@@ -41,8 +41,14 @@ def server(request, tmp_path_factory):
     if not Path(CHROMIUM).exists():
         pytest.fail(f"{CHROMIUM} is missing: the browser tests need Debian's chromium (scripts/test.sh installs it)")
     root = tmp_path_factory.mktemp(f"jupyter-{request.param}")
-    shutil.copy(ROOT / "notebooks" / "quickstart.ipynb", root / "quickstart.ipynb")
     import nbformat
+
+    # without its committed outputs: the page must show what this run produces
+    quickstart = nbformat.read(ROOT / "notebooks" / "01-quickstart.ipynb", as_version=4)
+    for cell in quickstart.cells:
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
+    nbformat.write(quickstart, root / "quickstart.ipynb")
 
     # a notebook that touches no widget: errors it shows belong to the front end itself
     empty = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])

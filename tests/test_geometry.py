@@ -4,7 +4,7 @@ import scipy.sparse.linalg as sla
 
 import mapwidget as mw
 from mapwidget import datasets, geometry
-from conftest import grid
+from helpers import grid
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,7 @@ import pytest
 import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.metrics import detection_auc, geodesic_distances
-from conftest import grid
+from helpers import grid
 
 
 def test_area_distortion_and_coverage():
@@ -83,3 +83,30 @@ def test_geodesic_error_with_partial_ground_truth_from_vts():
     np.testing.assert_allclose(err * shape.mean_edge_length, [0.0, 0.0, 0.25])
     with pytest.raises(ValueError, match="negative index -1"):
         mw.geodesic_error(shape, t, truth)  # without the mask, -1 is an error
+
+
+def test_support_area_of_constant_and_of_a_spike():
+    mass = np.full(100, 0.01)
+    assert mw.support_area(np.ones(100), mass) == pytest.approx(0.5)
+    spike = np.zeros(100)
+    spike[7] = 1.0
+    assert mw.support_area(spike, mass) == pytest.approx(0.01)
+    # half the energy of a two-level function sits on the high part
+    w = np.r_[np.full(10, 3.0), np.ones(90)]
+    assert mw.support_area(w, mass) == pytest.approx(0.1)
+    with pytest.raises(ValueError, match="zero everywhere"):
+        mw.support_area(np.zeros(100), mass)
+    with pytest.raises(ValueError, match=r"w \(3,\) and mass \(100,\)"):
+        mw.support_area(np.ones(3), mass)
+
+
+def test_data_path_follows_the_environment(monkeypatch, tmp_path):
+    from mapwidget import datasets
+
+    (tmp_path / "sumner").mkdir()
+    (tmp_path / "sumner" / "cat-00.off").write_text("OFF\n0 0 0\n")
+    monkeypatch.setenv("MAPWIDGET_DATA", str(tmp_path))
+    assert datasets.data_path("sumner", "cat-00.off") == tmp_path / "sumner" / "cat-00.off"
+    assert datasets.data_path("sumner", "missing.off") is None
+    monkeypatch.delenv("MAPWIDGET_DATA")
+    assert datasets.data_path("sumner", "cat-00.off") is None

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import mapwidget as mw
-from conftest import data_dir
+from helpers import data_dir
 
 
 def _pairs():

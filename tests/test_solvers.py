@@ -5,7 +5,7 @@ import pytest
 
 import mapwidget as mw
 from mapwidget import datasets, solvers
-from conftest import grid
+from helpers import grid
 
 
 def _problem(shape):

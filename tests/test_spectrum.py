@@ -5,7 +5,7 @@ import pytest
 import mapwidget as mw
 from mapwidget import cache, datasets
 from mapwidget.spectrum import solve_eigenproblem
-from conftest import grid
+from helpers import grid
 
 
 @pytest.fixture(scope="module")

@@ -3,9 +3,9 @@
 Depends on the engine; the engine never imports from here.
 """
 
-from .static import plot_analysis
+from .static import plot_analysis, plot_shapes
 
-__all__ = ["plot_analysis", "MapInspector", "CollectionInspector"]
+__all__ = ["plot_analysis", "plot_shapes", "MapInspector", "CollectionInspector"]
 
 
 def __getattr__(name):

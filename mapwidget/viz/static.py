@@ -9,7 +9,7 @@ import numpy as np
 
 from .colors import DEFAULT_CMAP, shared_range, to_rgb
 
-__all__ = ["plot_analysis", "plot_singular_values", "draw_shape"]
+__all__ = ["plot_analysis", "plot_shapes", "plot_singular_values", "draw_shape"]
 
 
 def _light(v, f):
@@ -21,8 +21,11 @@ def _light(v, f):
     return 0.35 + 0.65 * np.abs(n @ light)
 
 
-def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-65):
-    """Draw a shape on a 3D axes, coloured by per-vertex ``values``."""
+def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-65, zoom=1.45):
+    """Draw a shape on a 3D axes, coloured by per-vertex ``values``.
+
+    ``zoom`` enlarges the shape within its panel (matplotlib leaves a wide margin).
+    """
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     # matplotlib's 3D axes are z-up; meshes are usually y-up: plot (x, -z, y)
@@ -37,7 +40,7 @@ def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1), zoom=1.45)
+    ax.set_box_aspect((1, 1, 1), zoom=zoom)
     ax.view_init(elev=elev, azim=azim)
     ax.set_axis_off()
 
@@ -92,6 +95,55 @@ def plot_analysis(analysis, index=0, cmap=DEFAULT_CMAP, elev=20, azim=-65, figsi
     ax_s.set_title(f"singular values (k = {k})", fontsize=10)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
     fig.colorbar(sm, ax=[ax_m, ax_n], orientation="horizontal", fraction=0.05, pad=0.02, label=f"$w_{{{index + 1}}}$ (shared scale)")
+    if path is not None:
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    return fig
+
+
+def plot_shapes(panels, ncols=None, shared=False, cmap=DEFAULT_CMAP, elev=20, azim=-65, zoom=1.8, panel_size=3.0, colorbar=True, path=None, dpi=110):
+    """A row (or grid) of shapes, each coloured by its own function.
+
+    Parameters
+    ----------
+    panels : sequence of (Shape, (n_vertices,) ndarray, str)
+        Shape, per-vertex values and title of each panel.
+    ncols : int, optional
+        Panels per row; default all in one row.
+    shared : bool
+        One colour range for all panels (for functions that correspond, e.g. w
+        and w∘T); otherwise each panel gets its own (symmetric when signed).
+    path : str, optional
+        Save the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    panels = list(panels)
+    if not panels:
+        raise ValueError("plot_shapes needs at least one (shape, values, title) panel")
+    ncols = len(panels) if ncols is None else int(ncols)
+    nrows = -(-len(panels) // ncols)
+    fig = plt.figure(figsize=(panel_size * ncols, panel_size * nrows * 1.05))
+    common = shared_range(*[v for _, v, _ in panels]) if shared else None
+    axes = []
+    for i, (shape, values, title) in enumerate(panels):
+        values = np.asarray(values, dtype=float)
+        if values.shape != (shape.n_vertices,):
+            raise ValueError(f"panel {i} ({title!r}): values have shape {values.shape} but the shape has {shape.n_vertices} vertices")
+        vmin, vmax = common if shared else shared_range(values)
+        ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
+        draw_shape(ax, shape, values, vmin, vmax, cmap, elev, azim, zoom)
+        ax.set_title(title, fontsize=10)
+        axes.append(ax)
+        if colorbar and not shared:
+            sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
+            fig.colorbar(sm, ax=ax, orientation="horizontal", fraction=0.04, pad=0.0, shrink=0.7)
+    if colorbar and shared:
+        sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(*common))
+        fig.colorbar(sm, ax=axes, orientation="horizontal", fraction=0.04, pad=0.02, shrink=0.5, label="shared scale")
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return fig

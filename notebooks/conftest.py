@@ -1,0 +1,36 @@
+"""Run the tutorials under nbval (``pytest --nbval-lax``, set in pyproject.toml).
+
+Notebooks that read ``$MAPWIDGET_DATA`` carry ``"mapwidget": {"needs_data": true}``
+in their metadata. Their committed outputs show the real-data branch, so their
+checked cells can only match with the data; without it they are skipped here,
+and tests/test_notebooks.py runs their demo fallback instead.
+"""
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import pytest
+
+os.environ.setdefault("MAPWIDGET_PROGRESS", "off")
+os.environ.setdefault("MAPWIDGET_CACHE", tempfile.mkdtemp(prefix="mapwidget-nbval-cache-"))
+
+
+def needs_data(path):
+    return bool(json.loads(Path(path).read_text()).get("metadata", {}).get("mapwidget", {}).get("needs_data"))
+
+
+def pytest_collection_modifyitems(config, items):
+    data = os.environ.get("MAPWIDGET_DATA")
+    if data and Path(data).is_dir():
+        return
+    seen = {}
+    for item in items:
+        path = Path(str(item.fspath))
+        if path.suffix != ".ipynb":
+            continue
+        if path not in seen:
+            seen[path] = needs_data(path)
+        if seen[path]:
+            item.add_marker(pytest.mark.skip(reason=f"{path.name} needs $MAPWIDGET_DATA for its checked outputs; its demo fallback runs in tests/test_notebooks.py"))

@@ -1,0 +1,40 @@
+"""The tutorials without the real data: their demo fallback must run and say so.
+
+With ``$MAPWIDGET_DATA`` the notebooks themselves run under nbval (see
+notebooks/conftest.py); this runs the ones that read real data a second time
+with the variable removed, as on Binder or a fresh machine.
+"""
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+DATA_NOTEBOOKS = [p for p in NOTEBOOKS if json.loads(p.read_text())["metadata"].get("mapwidget", {}).get("needs_data")]
+
+
+def test_the_data_notebooks_are_marked():
+    # every notebook that reads $MAPWIDGET_DATA for its main pair says so in its metadata
+    def source(p):
+        return "".join("".join(c["source"]) for c in json.loads(p.read_text())["cells"])
+
+    reads = {p.name for p in NOTEBOOKS if 'data_path("sumner"' in source(p)}
+    assert reads and reads == {p.name for p in DATA_NOTEBOOKS}
+
+
+@pytest.mark.parametrize("path", DATA_NOTEBOOKS + [ROOT / "notebooks" / "08-your-own-data.ipynb"], ids=lambda p: p.stem)
+def test_notebook_falls_back_to_the_demo(path, tmp_path, monkeypatch):
+    import nbformat
+    from nbclient import NotebookClient
+
+    monkeypatch.delenv("MAPWIDGET_DATA", raising=False)
+    monkeypatch.setenv("MAPWIDGET_PROGRESS", "off")
+    nb = nbformat.read(path, as_version=4)
+    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+    assert "Note: MAPWIDGET_DATA is not set" in text
+    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
+    assert not errors

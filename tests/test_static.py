@@ -1,0 +1,42 @@
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import mapwidget as mw  # noqa: E402
+from mapwidget import datasets  # noqa: E402
+from mapwidget.viz.colors import shared_range  # noqa: E402
+
+
+def _colorbar_ranges(fig):
+    return [tuple(ax.get_xlim()) for ax in fig.axes if ax.name != "3d"]
+
+
+def test_plot_shapes_shared_and_separate_scales():
+    s = datasets.icosphere(2)
+    w = s.vertices[:, 0]
+    shared = mw.plot_shapes([(s, w, "a"), (s, 3 * w, "b")], shared=True)
+    assert sum(ax.name == "3d" for ax in shared.axes) == 2
+    assert _colorbar_ranges(shared) == [pytest.approx(shared_range(w, 3 * w))]
+    separate = mw.plot_shapes([(s, w, "a"), (s, 3 * w, "b")], shared=False)
+    assert _colorbar_ranges(separate) == [pytest.approx(shared_range(w)), pytest.approx(shared_range(3 * w))]
+    plt.close("all")
+
+
+def test_plot_shapes_rejects_values_of_the_wrong_length():
+    s = datasets.icosphere(1)
+    with pytest.raises(ValueError, match=r"panel 0 \('a'\): values have shape \(5,\) but the shape has 42 vertices"):
+        mw.plot_shapes([(s, np.zeros(5), "a")])
+    with pytest.raises(ValueError, match="at least one"):
+        mw.plot_shapes([])
+
+
+def test_plot_analysis_writes_a_png(tmp_path):
+    d = datasets.sphere_north_pole(subdivisions=2)
+    a = mw.analyze_map(d.source, d.target, d.map, k=10)
+    mw.plot_analysis(a, index=-1, path=tmp_path / "f.png")
+    assert (tmp_path / "f.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    plt.close("all")
