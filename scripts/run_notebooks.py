@@ -43,7 +43,15 @@ def clean(nb):
         cell.metadata.pop("execution", None)
         if cell.cell_type == "code":
             # a progress bar left in stderr would differ from run to run
-            cell.outputs = [o for o in cell.outputs if not (o.get("name") == "stderr" and "it/s" in o.get("text", ""))]
+            outputs = [o for o in cell.outputs if not (o.get("name") == "stderr" and "it/s" in o.get("text", ""))]
+            # how prints split into stream messages depends on timing: merge neighbours
+            merged = []
+            for o in outputs:
+                if merged and o.get("output_type") == "stream" and merged[-1].get("output_type") == "stream" and merged[-1]["name"] == o["name"]:
+                    merged[-1]["text"] += o["text"]
+                else:
+                    merged.append(o)
+            cell.outputs = merged
 
 
 def run(path, timeout=900, allow_errors=False):

@@ -70,7 +70,8 @@ def test_slicing_in_parallel_matches_sequential():
     W, m = _problem(shape)
     a, _ = solvers.slicing_eigenpairs(W, m, 80, band=15, n_jobs=1)
     b, _ = solvers.slicing_eigenpairs(W, m, 80, band=15, n_jobs=2)
-    np.testing.assert_allclose(a, b, rtol=1e-10)
+    # the null eigenvalue is ~1e-13 either way: compare it absolutely
+    np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-9 * a.max())
 
 
 def test_slicing_on_tiny_lion_matches_eigsh(tiny_lions):

@@ -1,0 +1,48 @@
+"""The engine's declared lower bounds are real: pyproject's minimum versions of
+numpy, scipy, trimesh, tqdm and joblib install together in a fresh virtual
+environment, and the engine tests pass there."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+ROOT = Path(__file__).resolve().parent.parent
+ENGINE_TESTS = ["test_geometry.py", "test_spectrum.py", "test_solvers.py", "test_analysis.py", "test_metrics.py", "test_io.py", "test_bad_input.py"]
+
+
+def lowest_versions():
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    pins = []
+    for dep in deps:
+        name, _, version = dep.partition(">=")
+        assert version, f"dependency {dep!r} has no lower bound"
+        pins.append(f"{name.strip()}=={version.strip()}.*")
+    return pins
+
+
+def _run(cmd, **kwargs):
+    done = subprocess.run(cmd, capture_output=True, text=True, **kwargs)
+    assert done.returncode == 0, f"{cmd} failed:\n{done.stdout[-4000:]}\n{done.stderr[-3000:]}"
+    return done.stdout
+
+
+def test_engine_passes_its_tests_with_the_lowest_dependencies(tmp_path):
+    venv = tmp_path / "lowest"
+    _run([sys.executable, "-m", "venv", str(venv)])
+    py = str(venv / "bin" / "python")
+    env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONPATH")}
+    env.update(PIP_DISABLE_PIP_VERSION_CHECK="1", MAPWIDGET_PROGRESS="off")
+    pins = lowest_versions()
+    _run([py, "-m", "pip", "install", "-q", *pins, "pytest"], env=env)
+    # the package itself must accept them (no upgrade happens: --no-deps would hide a conflict)
+    _run([py, "-m", "pip", "install", "-q", str(ROOT)], env=env)
+    versions = _run([py, "-c", "import numpy, scipy, trimesh; print(numpy.__version__, scipy.__version__, trimesh.__version__)"], env=env, cwd=tmp_path).split()
+    assert [v.split(".")[:2] for v in versions] == [p.split("==")[1].rstrip(".*").split(".")[:2] for p in pins[:3]]
+    out = _run([py, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-o", "addopts=", "-W", "error::RuntimeWarning", *[str(ROOT / "tests" / t) for t in ENGINE_TESTS]], env=env, cwd=tmp_path)
+    assert " passed" in out and "failed" not in out, out[-2000:]
