@@ -22,7 +22,9 @@ def data_path(*parts):
 
     Real meshes are not shipped (their licences forbid it); notebooks and tests
     read them from the folder named by ``MAPWIDGET_DATA`` and fall back to the
-    generated demo data when this returns None.
+    generated demo data when this returns None. A relative folder is taken
+    relative to the current directory (a notebook's kernel runs in the
+    notebook's folder, so export an absolute path for notebooks).
 
     Examples
     --------

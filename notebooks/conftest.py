@@ -14,6 +14,10 @@ from pathlib import Path
 import pytest
 
 os.environ.setdefault("MAPWIDGET_PROGRESS", "off")
+# kernels run in notebooks/, so a relative folder (CI exports ../shared/data) is
+# resolved here, against the directory pytest was started from
+if os.environ.get("MAPWIDGET_DATA", "").strip():
+    os.environ["MAPWIDGET_DATA"] = os.path.abspath(os.path.expanduser(os.environ["MAPWIDGET_DATA"].strip()))
 os.environ.setdefault("MAPWIDGET_CACHE", tempfile.mkdtemp(prefix="mapwidget-nbval-cache-"))
 
 
