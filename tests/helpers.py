@@ -21,3 +21,27 @@ def grid(nx=12, ny=9, size=(1.0, 0.75)):
     a, b, c, d = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
     f = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
     return v, f
+
+
+def run_checked(cmd, **kwargs):
+    """Run a command; on failure, fail with the tail of its output. Returns stdout."""
+    import subprocess
+
+    done = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, **kwargs)
+    assert done.returncode == 0, f"{cmd} failed:\n{done.stdout[-4000:]}\n{done.stderr[-3000:]}"
+    return done.stdout
+
+
+def fresh_venv(path, drop=()):
+    """A new virtual environment at ``path``: (its python, an environment for it).
+
+    The environment puts the venv first on PATH and leaves out this process's
+    venv and the variables named in ``drop``.
+    """
+    import sys
+
+    run_checked([sys.executable, "-m", "venv", path])
+    bindir = Path(path) / "bin"
+    env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONPATH", *drop)}
+    env.update(PATH=f"{bindir}{os.pathsep}{env.get('PATH', '')}", PIP_DISABLE_PIP_VERSION_CHECK="1", MAPWIDGET_PROGRESS="off")
+    return bindir / "python", env

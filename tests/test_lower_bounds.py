@@ -2,15 +2,14 @@
 numpy, scipy, trimesh, tqdm and joblib install together in a fresh virtual
 environment, and the engine tests pass there."""
 
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 try:
     import tomllib
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
+
+from helpers import fresh_venv, run_checked
 
 ROOT = Path(__file__).resolve().parent.parent
 ENGINE_TESTS = ["test_geometry.py", "test_spectrum.py", "test_solvers.py", "test_analysis.py", "test_metrics.py", "test_io.py", "test_bad_input.py"]
@@ -26,23 +25,13 @@ def lowest_versions():
     return pins
 
 
-def _run(cmd, **kwargs):
-    done = subprocess.run(cmd, capture_output=True, text=True, **kwargs)
-    assert done.returncode == 0, f"{cmd} failed:\n{done.stdout[-4000:]}\n{done.stderr[-3000:]}"
-    return done.stdout
-
-
 def test_engine_passes_its_tests_with_the_lowest_dependencies(tmp_path):
-    venv = tmp_path / "lowest"
-    _run([sys.executable, "-m", "venv", str(venv)])
-    py = str(venv / "bin" / "python")
-    env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONPATH")}
-    env.update(PIP_DISABLE_PIP_VERSION_CHECK="1", MAPWIDGET_PROGRESS="off")
+    py, env = fresh_venv(tmp_path / "lowest")
     pins = lowest_versions()
-    _run([py, "-m", "pip", "install", "-q", *pins, "pytest"], env=env)
+    run_checked([py, "-m", "pip", "install", "-q", *pins, "pytest"], env=env)
     # the package itself must accept them (no upgrade happens: --no-deps would hide a conflict)
-    _run([py, "-m", "pip", "install", "-q", str(ROOT)], env=env)
-    versions = _run([py, "-c", "import numpy, scipy, trimesh; print(numpy.__version__, scipy.__version__, trimesh.__version__)"], env=env, cwd=tmp_path).split()
+    run_checked([py, "-m", "pip", "install", "-q", str(ROOT)], env=env)
+    versions = run_checked([py, "-c", "import numpy, scipy, trimesh; print(numpy.__version__, scipy.__version__, trimesh.__version__)"], env=env, cwd=tmp_path).split()
     assert [v.split(".")[:2] for v in versions] == [p.split("==")[1].rstrip(".*").split(".")[:2] for p in pins[:3]]
-    out = _run([py, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-o", "addopts=", "-W", "error::RuntimeWarning", *[str(ROOT / "tests" / t) for t in ENGINE_TESTS]], env=env, cwd=tmp_path)
+    out = run_checked([py, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-o", "addopts=", "-W", "error::RuntimeWarning", *[str(ROOT / "tests" / t) for t in ENGINE_TESTS]], env=env, cwd=tmp_path)
     assert " passed" in out and "failed" not in out, out[-2000:]

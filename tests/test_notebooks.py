@@ -6,7 +6,6 @@ with the variable removed, as on Binder or a fresh machine.
 """
 
 import json
-import os
 from pathlib import Path
 
 import pytest

@@ -2,13 +2,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-import mapwidget as mw  # noqa: E402
-from mapwidget import datasets  # noqa: E402
-from mapwidget.viz.colors import shared_range  # noqa: E402
+import mapwidget as mw
+from mapwidget import datasets
+from mapwidget.viz.colors import shared_range
 
 
 def _colorbar_ranges(fig):
