@@ -78,6 +78,16 @@ def server(request, tmp_path_factory):
         pytest.fail(f"jupyter {module} did not start: {(root / 'server.log').read_text()[-2000:]}")
     if proc.poll() is not None:
         pytest.fail(f"jupyter {module} exited: {(root / 'server.log').read_text()[-2000:]}")
+    collection = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
+        "import numpy as np\n"
+        "import mapwidget as mw\n"
+        "from mapwidget import datasets\n"
+        "target, _ = datasets.creature(3)\n"
+        "sources = [datasets.demo_pair(subdivisions=3, inflate=f).target for f in (1.3, 1.8)]\n"
+        "mw.CollectionInspector(sources, target, [np.arange(target.n_vertices)] * 2, k=20, k_source=100)"
+    )])
+    collection.metadata["kernelspec"] = empty.metadata["kernelspec"]
+    nbformat.write(collection, root / "collection.ipynb")
     data = os.environ.get("MAPWIDGET_DATA")
     if data and Path(data).is_dir():
         real = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
@@ -202,7 +212,7 @@ def test_no_widget_errors(page):
     for bad in BAD_TEXT:
         assert bad not in text
     (_, baseline), *seen = errors
-    serious = [e for e in seen if e not in baseline and "Failed to load resource" not in e]
+    serious = _serious(seen, baseline)
     assert not serious, serious
     with open(page[3] / "console-errors.txt", "w") as fh:
         fh.write("front end's own (also on a widget-free notebook):\n" + "\n".join(sorted(baseline)) + "\nquickstart:\n" + "\n".join(seen) + "\n")
@@ -290,19 +300,62 @@ def test_double_click_picks_a_vertex(page):
     pg.screenshot(path=str(out / "picked.png"), full_page=True)
 
 
-def test_real_pair_renders(server, page, data):
-    """The tiny lion -> cat pair from MAPWIDGET_DATA, read from files, in the same front end."""
-    front_end, url, _ = server
-    browser = page[4]
-    url = url.replace("quickstart", "real_pair")
-    out = ARTIFACTS / front_end
+def _serious(errors, baseline):
+    return [e for e in errors if e not in baseline and "Failed to load resource" not in e]
+
+
+def _open_notebook(browser, url, errors=None):
     pg = browser.new_page(viewport={"width": 1400, "height": 1400})
+    if errors is not None:
+        pg.on("pageerror", lambda exc: errors.append(f"pageerror: {exc}"))
+        pg.on("console", lambda msg: errors.append(f"console {msg.type}: {msg.text}") if msg.type == "error" else None)
     pg.goto(url)
     pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
     pg.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
     pg.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 2", timeout=180_000)
     pg.wait_for_function(_kernel_idle_js(), timeout=180_000)
     pg.wait_for_timeout(3000)
+    return pg
+
+
+def test_collection_inspector_switches_maps(server, page):
+    """CollectionInspector on a generated collection: both views render, the bar
+    chart is there, and choosing another map shows that map's shape."""
+    front_end, url, _ = server
+    (_, baseline), *_ = page[2]
+    errors = []
+    out = ARTIFACTS / front_end
+    pg = _open_notebook(page[4], url.replace("quickstart", "collection"), errors)
+    try:
+        first = _shots(pg, out, "collection")
+        for shot in first:
+            covered = _shape_mask(shot).mean()
+            assert shot.std() > 10 and 0.05 < covered < 0.9, covered
+        assert pg.locator(".jupyter-widgets img").count() >= 1  # the per-map bars
+        menu = pg.locator(".jupyter-widgets select").first
+        views = {}
+        for option in ("0: creature (posed, inflated)", "1: creature (posed, inflated)"):
+            menu.select_option(label=option)
+            i = option[0]
+            pg.wait_for_function(f"() => document.body.innerText.includes('shown: map {i}')", timeout=30_000)
+            pg.wait_for_timeout(1500)
+            views[i] = _shots(pg, out, f"collection-map{i}")[0]
+        # the two sources have heads inflated 1.3x and 1.8x: their pictures differ
+        assert np.abs(views["0"] - views["1"]).mean() > 0.5
+        text = pg.locator("body").inner_text()
+        for bad in BAD_TEXT:
+            assert bad not in text
+    finally:
+        pg.close()
+    assert not _serious(errors, baseline), errors
+
+
+def test_real_pair_renders(server, page, data):
+    """The tiny lion -> cat pair from MAPWIDGET_DATA, read from files, in the same front end."""
+    front_end, url, _ = server
+    browser = page[4]
+    out = ARTIFACTS / front_end
+    pg = _open_notebook(browser, url.replace("quickstart", "real_pair"))
     shots = _shots(pg, out, "real-pair")
     text = pg.locator("body").inner_text()
     pg.close()
