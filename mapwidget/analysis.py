@@ -162,8 +162,22 @@ class MapAnalysis:
         """(n_source, k) ndarray: ``Φ_M U_i``, the smooth counterpart on M (paper §4.2)."""
         return self.source_basis.eigenvectors @ self.U
 
-    def _indicators(self, idx):
-        idx = np.asarray(idx, dtype=np.int64)
+    def indicators(self, indices):
+        """Indicators at any positions of the descending singular values.
+
+        Parameters
+        ----------
+        indices : int or sequence of int
+            0 is the strongest stretch, -1 the strongest shrink.
+
+        Returns
+        -------
+        Indicators
+        """
+        idx = np.atleast_1d(np.asarray(indices, dtype=np.int64))
+        if np.any((idx < -self.k) | (idx >= self.k)):
+            raise ValueError(f"indices must lie in -{self.k}..{self.k - 1} (k={self.k}), got {indices!r}")
+        idx = idx % self.k
         w = self.target_basis.eigenvectors[:, : self.k] @ self.V[:, idx]
         return Indicators(idx, self.singular_values[idx], w, pullback(w, self.map))
 
@@ -174,12 +188,12 @@ class MapAnalysis:
 
     def stretch(self, r=1):
         """The r most stretching pairs ``(w_h, s_h)``: largest singular values first."""
-        return self._indicators(np.arange(self._check_r(r)))
+        return self.indicators(np.arange(self._check_r(r)))
 
     def shrink(self, r=1):
         """The r most shrinking pairs ``(w_l, s_l)``: smallest singular value first."""
         r = self._check_r(r)
-        return self._indicators(np.arange(self.k - 1, self.k - 1 - r, -1))
+        return self.indicators(np.arange(self.k - 1, self.k - 1 - r, -1))
 
     # -- scale -----------------------------------------------------------------
     def at_scale(self, k):

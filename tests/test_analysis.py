@@ -225,3 +225,13 @@ def test_reconstruction_error_for_two_bases_matches_direct_errors():
     direct, _ = mw.geodesic_error(d.target, a.reconstruct_map(2, basis="laplace"), t)
     assert err[1, 0] == pytest.approx(direct.mean())
     assert err[0, 1] == pytest.approx(err[1, 1])
+
+
+def test_indicators_at_any_position_match_stretch_and_shrink(north_pole):
+    _, a = north_pole
+    both = a.indicators([0, -1])
+    np.testing.assert_array_equal(both.indices, [0, a.k - 1])
+    np.testing.assert_allclose(both.target_functions[:, 0], a.stretch(1).target_functions[:, 0])
+    np.testing.assert_allclose(both.source_functions[:, 1], a.shrink(1).source_functions[:, 0])
+    with pytest.raises(ValueError, match="indices must lie in -30..29"):
+        a.indicators(30)

@@ -223,9 +223,8 @@ class MapInspector(_Widgets):
     # -- drawing -----------------------------------------------------------------------
     def current_values(self):
         """(w∘T on M, w on N) for the shown indicator."""
-        j = self.selected_index
-        w_n = self.analysis.target_basis.eigenvectors[:, : self.analysis.k] @ self.analysis.V[:, j]
-        return w_n[self.analysis.map], w_n
+        shown = self.analysis.indicators(self.selected_index)
+        return shown.source_functions[:, 0], shown.target_functions[:, 0]
 
     def _redraw(self):
         a = self.analysis
