@@ -127,6 +127,8 @@ def plot_shapes(panels, ncols=None, shared=False, cmap=DEFAULT_CMAP, elev=20, az
     ncols = len(panels) if ncols is None else int(ncols)
     nrows = -(-len(panels) // ncols)
     fig = plt.figure(figsize=(panel_size * ncols, panel_size * nrows * 1.05))
+    # 3D axes come with wide default margins; the shapes should fill their panels
+    fig.subplots_adjust(left=0, right=1, top=0.93, bottom=0.1 if colorbar else 0.0, wspace=0.0, hspace=0.12)
     common = shared_range(*[v for _, v, _ in panels]) if shared else None
     axes = []
     for i, (shape, values, title) in enumerate(panels):
