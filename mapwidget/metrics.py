@@ -248,8 +248,8 @@ def support_area(w, mass, energy=0.5):
     total = density.sum()
     if not total > 0:
         raise ValueError("w is zero everywhere: its support area is undefined")
-    # the largest contributions first: the smallest region that holds the energy
-    order = np.argsort(-density / np.maximum(mass, 1e-300), kind="stable")
+    # vertices with the largest w² first: the smallest region that holds the energy
+    order = np.argsort(-(w * w), kind="stable")
     n = int(np.searchsorted(np.cumsum(density[order]), energy * total * (1 - 1e-12))) + 1
     return float(mass[order[:n]].sum() / mass.sum())
 

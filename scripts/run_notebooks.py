@@ -72,9 +72,9 @@ def main(argv=None):
     allow_errors = "--allow-errors" in args
     paths = [a for a in args if a != "--allow-errors"] or sorted((ROOT / "notebooks").glob("*.ipynb"))
     os.environ.setdefault("MAPWIDGET_PROGRESS", "off")
-    if os.environ.get("MAPWIDGET_DATA"):
-        # the kernels run in notebooks/: resolve a relative folder from here
-        os.environ["MAPWIDGET_DATA"] = os.path.abspath(os.environ["MAPWIDGET_DATA"])
+    if os.environ.get("MAPWIDGET_DATA", "").strip():
+        # the kernels run in notebooks/: resolve a relative folder from here (as notebooks/conftest.py)
+        os.environ["MAPWIDGET_DATA"] = os.path.abspath(os.path.expanduser(os.environ["MAPWIDGET_DATA"].strip()))
     else:
         print("note: MAPWIDGET_DATA is not set, so notebooks will show the demo fallback", file=sys.stderr)
     for p in paths:

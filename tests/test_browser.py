@@ -143,6 +143,30 @@ def _kernel_idle_js():
     }"""
 
 
+def _serious(errors, baseline):
+    return [e for e in errors if e not in baseline and "Failed to load resource" not in e]
+
+
+def _record_errors(pg, errors):
+    pg.on("pageerror", lambda exc: errors.append(f"pageerror: {exc}"))
+    pg.on("console", lambda msg: errors.append(f"console {msg.type}: {msg.text}") if msg.type == "error" else None)
+
+
+def _open_notebook(browser, url, errors=None, height=1400):
+    """Open a notebook, run all cells, wait for two canvases and an idle kernel."""
+    pg = browser.new_page(viewport={"width": 1400, "height": height})
+    if errors is not None:
+        _record_errors(pg, errors)
+    pg.goto(url)
+    pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
+    pg.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+    # the inspector's two canvases, then whatever the later cells draw
+    pg.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 2", timeout=180_000)
+    pg.wait_for_function(_kernel_idle_js(), timeout=180_000)
+    pg.wait_for_timeout(3000)  # let WebGL draw
+    return pg
+
+
 @pytest.fixture(scope="module")
 def page(server):
     from playwright.sync_api import sync_playwright
@@ -158,23 +182,13 @@ def page(server):
         # reports on a widget-free notebook is its own and is subtracted below.
         baseline = []
         pg = browser.new_page()
-        pg.on("pageerror", lambda exc: baseline.append(f"pageerror: {exc}"))
-        pg.on("console", lambda msg: baseline.append(f"console {msg.type}: {msg.text}") if msg.type == "error" else None)
+        _record_errors(pg, baseline)
         pg.goto(baseline_url)
         pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
         pg.wait_for_timeout(2000)
         pg.close()
         errors.append(("baseline", set(baseline)))
-        pg = browser.new_page(viewport={"width": 1400, "height": 1600})
-        pg.on("pageerror", lambda exc: errors.append(f"pageerror: {exc}"))
-        pg.on("console", lambda msg: errors.append(f"console {msg.type}: {msg.text}") if msg.type == "error" else None)
-        pg.goto(url)
-        pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
-        pg.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
-        # the inspector's two canvases, then the static figure of the last cell
-        pg.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 2", timeout=180_000)
-        pg.wait_for_function(_kernel_idle_js(), timeout=180_000)
-        pg.wait_for_timeout(3000)  # let WebGL draw
+        pg = _open_notebook(browser, url, errors, height=1600)
         pg.screenshot(path=str(out / "page.png"), full_page=True)
         yield front_end, pg, errors, out, browser
         browser.close()
@@ -298,24 +312,6 @@ def test_double_click_picks_a_vertex(page):
     text = pg.locator("body").inner_text()
     assert "local area ratio" in text
     pg.screenshot(path=str(out / "picked.png"), full_page=True)
-
-
-def _serious(errors, baseline):
-    return [e for e in errors if e not in baseline and "Failed to load resource" not in e]
-
-
-def _open_notebook(browser, url, errors=None):
-    pg = browser.new_page(viewport={"width": 1400, "height": 1400})
-    if errors is not None:
-        pg.on("pageerror", lambda exc: errors.append(f"pageerror: {exc}"))
-        pg.on("console", lambda msg: errors.append(f"console {msg.type}: {msg.text}") if msg.type == "error" else None)
-    pg.goto(url)
-    pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
-    pg.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
-    pg.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 2", timeout=180_000)
-    pg.wait_for_function(_kernel_idle_js(), timeout=180_000)
-    pg.wait_for_timeout(3000)
-    return pg
 
 
 def test_collection_inspector_switches_maps(server, page):
