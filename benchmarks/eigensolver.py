@@ -64,13 +64,17 @@ def run_one(solver, mesh, k, out):
     res = solvers.residuals(W, mass, vals, vecs)
     G = vecs.T @ (mass[:, None] * vecs)
     np.save(out, vals)
-    print(json.dumps({
-        "seconds": seconds,
-        "max_residual": float(res.max()),
-        "orthonormality": float(np.abs(G - np.eye(k)).max()),
-        "peak_mb": _peak_mb(),
-        "peak_mb_before_solve": before,
-    }))
+    print(
+        json.dumps(
+            {
+                "seconds": seconds,
+                "max_residual": float(res.max()),
+                "orthonormality": float(np.abs(G - np.eye(k)).max()),
+                "peak_mb": _peak_mb(),
+                "peak_mb_before_solve": before,
+            }
+        )
+    )
 
 
 def compare(mesh, k, solver="auto"):

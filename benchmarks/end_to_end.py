@@ -34,7 +34,9 @@ def main():
     src = mw.load_shape(data / "large" / f"{args.pair}0.off")
     tgt = mw.load_shape(data / "large" / f"{args.pair}6.off")
     t = np.arange(src.n_vertices)
-    print(f"# {time.strftime('%Y-%m-%d')} on {os.cpu_count()} cores; {args.pair}0 -> {args.pair}6, {src.n_vertices} vertices, k={args.k}, k_source={args.k_source}")
+    print(
+        f"# {time.strftime('%Y-%m-%d')} on {os.cpu_count()} cores; {args.pair}0 -> {args.pair}6, {src.n_vertices} vertices, k={args.k}, k_source={args.k_source}"
+    )
     rows = []
     for label, measure in (("cold (area)", "area"), ("measure change (hks)", "hks"), ("cached (area)", "area")):
         t0 = time.perf_counter()

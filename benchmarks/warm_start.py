@@ -64,7 +64,9 @@ def main():
         rel = np.abs(vals[1:] - ref[1:]) / ref[1:]
         bad = np.flatnonzero(rel > 1e-6)
         first = f"first pair off by > 1e-6: #{bad[0] + 2}" if bad.size else "all within 1e-6"
-        print(f"{label}: {seconds:6.2f} s, ratio {cold / seconds:4.1f}; relative eigenvalue error median {np.median(rel):.1e}, max {rel.max():.1e}; {first}")
+        print(
+            f"{label}: {seconds:6.2f} s, ratio {cold / seconds:4.1f}; relative eigenvalue error median {np.median(rel):.1e}, max {rel.max():.1e}; {first}"
+        )
 
     t0 = time.perf_counter()
     vals, _ = rayleigh_ritz(W, hks, old, k)

@@ -84,7 +84,7 @@ def main():
     import warnings
 
     warnings.simplefilter("ignore", DeprecationWarning)  # Widget.widgets, to list new widgets
-    for r in range(max(3, args.repeats // 5)):
+    for _ in range(max(3, args.repeats // 5)):
         before = set(ipywidgets.Widget.widgets)
         t0 = time.perf_counter()
         w_m, w_n = ins.current_values()
@@ -100,9 +100,15 @@ def main():
             w.close()
 
     ms, naive_ms = 1000 * np.median(times), 1000 * np.median(naive_t)
-    print(f"# {time.strftime('%Y-%m-%d')} on {os.cpu_count()} cores; david0 -> david6, {src.n_vertices} + {tgt.n_vertices} vertices")
-    print(f"selection change (MapInspector): median {ms:7.1f} ms, {np.median(sent) / 1e6:7.2f} MB sent = {np.median(sent) / n:5.2f} bytes per vertex per shape")
-    print(f"naive (rebuild both meshes):     median {naive_ms:7.1f} ms, {np.median(naive_b) / 1e6:7.2f} MB sent = {np.median(naive_b) / n:5.2f} bytes per vertex per shape")
+    print(
+        f"# {time.strftime('%Y-%m-%d')} on {os.cpu_count()} cores; david0 -> david6, {src.n_vertices} + {tgt.n_vertices} vertices"
+    )
+    print(
+        f"selection change (MapInspector): median {ms:7.1f} ms, {np.median(sent) / 1e6:7.2f} MB sent = {np.median(sent) / n:5.2f} bytes per vertex per shape"
+    )
+    print(
+        f"naive (rebuild both meshes):     median {naive_ms:7.1f} ms, {np.median(naive_b) / 1e6:7.2f} MB sent = {np.median(naive_b) / n:5.2f} bytes per vertex per shape"
+    )
     print(f"ratio naive / inspector: time {naive_ms / ms:.1f}x, bytes {np.median(naive_b) / np.median(sent):.1f}x")
 
 

@@ -10,24 +10,30 @@ The engine (this package, minus :mod:`mapwidget.viz`) needs only numpy, scipy
 and trimesh. The widget layer is imported lazily: ``mapwidget.MapInspector``.
 """
 
-from .analysis import CollectionAnalysis, Indicators, MapAnalysis, analyze_collection, analyze_map
+from .analysis import (
+    CollectionAnalysis,
+    Indicators,
+    MapAnalysis,
+    analyze_collection,
+    analyze_map,
+    reconstruction_error,
+)
+from .exceptions import MapWarning, MeshWarning
 from .fmap import functional_map, pullback
-from .io import load_map, load_shape, load_vts, map_from_vts, save_map
-from .measures import hks, vertex_measure
+from .io import as_shape, load_map, load_shape, load_vts, map_from_vts, save_map
 from .metrics import (
     area_distortion,
     coverage,
     detection_auc,
     geodesic_error,
     orthogonality_error,
-    reconstruction_error,
     smoothed_area_distortion,
     support_area,
 )
-from .shape import MapWarning, MeshWarning, Shape, as_shape, check_map
-from .spectrum import LaplaceBasis, laplace_basis
+from .shape import Shape, check_map
+from .spectrum import LaplaceBasis, hks, laplace_basis, vertex_measure
 
-__version__ = "0.1.0"
+__version__ = "0.2.0.dev0"
 
 _VIZ = {"MapInspector", "CollectionInspector", "plot_analysis", "plot_shapes"}
 
@@ -43,12 +49,37 @@ def __getattr__(name):
 
 
 __all__ = [
-    "Shape", "as_shape", "check_map", "MeshWarning", "MapWarning",
-    "load_shape", "load_map", "save_map", "load_vts", "map_from_vts",
-    "laplace_basis", "LaplaceBasis", "vertex_measure", "hks",
-    "functional_map", "pullback",
-    "analyze_map", "MapAnalysis", "Indicators", "analyze_collection", "CollectionAnalysis",
-    "area_distortion", "smoothed_area_distortion", "orthogonality_error", "coverage",
-    "geodesic_error", "reconstruction_error", "detection_auc", "support_area",
-    "MapInspector", "CollectionInspector", "plot_analysis", "plot_shapes",
+    "Shape",
+    "as_shape",
+    "check_map",
+    "MeshWarning",
+    "MapWarning",
+    "load_shape",
+    "load_map",
+    "save_map",
+    "load_vts",
+    "map_from_vts",
+    "laplace_basis",
+    "LaplaceBasis",
+    "vertex_measure",
+    "hks",
+    "functional_map",
+    "pullback",
+    "analyze_map",
+    "MapAnalysis",
+    "Indicators",
+    "analyze_collection",
+    "CollectionAnalysis",
+    "area_distortion",
+    "smoothed_area_distortion",
+    "orthogonality_error",
+    "coverage",
+    "geodesic_error",
+    "reconstruction_error",
+    "detection_auc",
+    "support_area",
+    "MapInspector",
+    "CollectionInspector",
+    "plot_analysis",
+    "plot_shapes",
 ]

@@ -7,13 +7,20 @@ back from the target N to the source M, and ``C`` has shape ``(k_source, k)``.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from joblib import Parallel, delayed, effective_n_jobs
+from numpy.typing import ArrayLike
 
 from .fmap import functional_map, pullback, spectral_to_pointwise
-from .shape import Shape, as_shape, check_map
-from .spectrum import LaplaceBasis, laplace_basis, sign_flips
+from .io import ShapeLike, as_shape
+from .measures import DEFAULT_HKS_TIME, MeasureLike
+from .metrics import area_distortion, distance_unit, errors_at, orthogonality_error, truth_vertices
+from .shape import Shape, check_map
+from .solvers import blas_threads_per_job, limited_blas, sign_flips
+from .spectrum import LaplaceBasis, laplace_basis
 
 __all__ = [
     "MapAnalysis",
@@ -21,6 +28,7 @@ __all__ = [
     "analyze_map",
     "analyze_collection",
     "CollectionAnalysis",
+    "reconstruction_error",
     "default_k_source",
     "compute_bases",
 ]
@@ -28,7 +36,7 @@ __all__ = [
 _FORMAT = "mapwidget.MapAnalysis/1"
 
 
-def default_k_source(k, n_vertices):
+def default_k_source(k: int, n_vertices: int) -> int:
     """``max(10 k, 100)``, capped by what a mesh with ``n_vertices`` allows."""
     return int(min(max(10 * k, 100), n_vertices - 1))
 
@@ -66,19 +74,31 @@ def _measure_label(measure):
     return measure if isinstance(measure, str) else "custom"
 
 
-def compute_bases(source, target, k, k_source, measure="area", **basis_kwargs):
+def compute_bases(
+    source: ShapeLike,
+    target: ShapeLike,
+    k: int,
+    k_source: int,
+    measure: MeasureLike = "area",
+    *,
+    normalize: bool = True,
+    hks_time: float = DEFAULT_HKS_TIME,
+    solver: str = "auto",
+    cache: bool = True,
+    progress: bool | None = None,
+) -> tuple[LaplaceBasis, LaplaceBasis]:
     """The source basis (k_source functions) and target basis (k functions).
 
     When source and target are the same mesh under the same measure, one solve
-    serves both.
+    serves both. The keyword options are those of :func:`mapwidget.laplace_basis`.
+
+    Returns
+    -------
+    source_basis, target_basis : LaplaceBasis
     """
+    basis_kwargs = dict(normalize=normalize, hks_time=hks_time, solver=solver, cache=cache, progress=progress)
     ms, mt = _split_measure(measure)
-    same = (
-        source.fingerprint == target.fingerprint
-        and isinstance(ms, str)
-        and isinstance(mt, str)
-        and ms == mt
-    )
+    same = source.fingerprint == target.fingerprint and isinstance(ms, str) and isinstance(mt, str) and ms == mt
     if same:
         big = laplace_basis(source, max(k, k_source), measure=ms, **basis_kwargs)
         return big.truncate(k_source), big.truncate(k)
@@ -119,10 +139,23 @@ class MapAnalysis:
         Labels of the source and target measures.
     """
 
-    def __init__(self, source, target, t, source_basis, target_basis, k=None, measure=("area", "area"), _svd=None, _C_full=None):
+    def __init__(
+        self,
+        source,
+        target,
+        t,
+        source_basis,
+        target_basis,
+        k=None,
+        measure=("area", "area"),
+        _svd=None,
+        _C_full=None,
+        _checked=False,
+    ):
         self.source = as_shape(source, "source")
         self.target = as_shape(target, "target")
-        self.map = check_map(t, self.source.n_vertices, self.target.n_vertices, warn_coverage=False)
+        # analyze_map has validated (and warned about) the map already
+        self.map = t if _checked else check_map(t, self.source.n_vertices, self.target.n_vertices, warn_coverage=False)
         if source_basis.n_vertices != self.source.n_vertices or target_basis.n_vertices != self.target.n_vertices:
             raise ValueError("the bases do not belong to the given shapes (vertex counts differ)")
         self.source_basis = source_basis
@@ -201,10 +234,20 @@ class MapAnalysis:
         k = int(k)
         if not 1 <= k <= self.target_basis.k:
             raise ValueError(f"k must be between 1 and {self.target_basis.k} (the target basis size), got {k}")
-        return MapAnalysis(self.source, self.target, self.map, self.source_basis, self.target_basis, k=k, measure=self.measure, _C_full=self._C_full)
+        return MapAnalysis(
+            self.source,
+            self.target,
+            self.map,
+            self.source_basis,
+            self.target_basis,
+            k=k,
+            measure=self.measure,
+            _C_full=self._C_full,
+            _checked=True,
+        )
 
     # -- map summary (paper §4.5) ----------------------------------------------
-    def reconstruct_map(self, r=None, basis="singular"):
+    def reconstruct_map(self, r=None, basis="singular", *, vertices=None):
         """Point-to-point map rebuilt from r functions (paper §4.5, Fig. 7).
 
         For every function ``a`` on N, ``Φ_N[T(x)] a ≈ Φ_M[x] C a``. Restricted to
@@ -219,14 +262,28 @@ class MapAnalysis:
         r : int, optional
             Number of functions; default k (the plain functional-map conversion).
         basis : {"singular", "laplace"}
+        vertices : (m,) array_like of int, optional
+            Rebuild the images of these source vertices only (each vertex's
+            image does not depend on the others, so they equal the entries of
+            the full map); default all.
 
         Returns
         -------
-        (n_source,) int ndarray
+        (n_source,) int ndarray, or (m,) with ``vertices``
+            Of several target vertices with equally near embeddings (the
+            constant function at ``basis="laplace", r=1`` ties them all), the
+            lowest index.
         """
         r = self.k if r is None else self._check_r(r)
         phi_n = self.target_basis.eigenvectors[:, : self.k]
         phi_m = self.source_basis.eigenvectors
+        if vertices is not None:
+            vertices = np.asarray(vertices, dtype=np.int64)
+            if vertices.ndim != 1 or (
+                vertices.size and (vertices.min() < 0 or vertices.max() >= self.source.n_vertices)
+            ):
+                raise ValueError(f"vertices must be source vertex indices in 0..{self.source.n_vertices - 1}")
+            phi_m = phi_m[vertices]
         if basis == "singular":
             target_emb = phi_n @ self.V[:, :r]
             source_emb = phi_m @ (self.U[:, :r] * self.singular_values[:r])
@@ -240,14 +297,10 @@ class MapAnalysis:
     # -- classic measures ------------------------------------------------------
     def area_distortion(self):
         """Naive per-vertex ratio ``μ_M(x) / μ_N(T(x))`` (paper Fig. 2c), ``(n_source,)``."""
-        from .metrics import area_distortion
-
         return area_distortion(self.source_basis.mass, self.target_basis.mass, self.map)
 
     def orthogonality_error(self):
         """``‖CᵀC − I‖_F``: zero exactly when the map is measure preserving at this scale."""
-        from .metrics import orthogonality_error
-
         return orthogonality_error(self.C)
 
     def __repr__(self):
@@ -304,15 +357,38 @@ class MapAnalysis:
         target = Shape(a["target_vertices"], a["target_faces"], name=meta["target_name"])
         sb = LaplaceBasis(a["source_eigenvalues"], a["source_eigenvectors"], a["source_mass"], meta["source_solver"])
         tb = LaplaceBasis(a["target_eigenvalues"], a["target_eigenvectors"], a["target_mass"], meta["target_solver"])
-        return cls(source, target, a["map"], sb, tb, k=meta["k"], measure=tuple(meta["measure"]), _svd=(a["U"], a["singular_values"], a["V"]), _C_full=a["C_full"])
+        return cls(
+            source,
+            target,
+            a["map"],
+            sb,
+            tb,
+            k=meta["k"],
+            measure=tuple(meta["measure"]),
+            _svd=(a["U"], a["singular_values"], a["V"]),
+            _C_full=a["C_full"],
+        )
 
 
-def analyze_map(source, target, t, k=30, k_source=None, measure="area", normalize=True, solver="auto", cache=True, progress=None, hks_time=None):
+def analyze_map(
+    source: ShapeLike,
+    target: ShapeLike,
+    t: ArrayLike,
+    k: int = 30,
+    *,
+    k_source: int | None = None,
+    measure: MeasureLike = "area",
+    normalize: bool = True,
+    hks_time: float = DEFAULT_HKS_TIME,
+    solver: str = "auto",
+    cache: bool = True,
+    progress: bool | None = None,
+) -> MapAnalysis:
     """Analyse a point-to-point map ``T: M → N`` (paper Algorithm 1).
 
     Parameters
     ----------
-    source, target : Shape, trimesh.Trimesh, (vertices, faces) or path
+    source, target : Shape, mesh object, (vertices, faces) or path
         M and N.
     t : (n_source,) array_like of int
         ``t[x]`` is the vertex of N that vertex x of M maps to.
@@ -320,14 +396,19 @@ def analyze_map(source, target, t, k=30, k_source=None, measure="area", normaliz
         The scale: basis size on N (default 30). Small k gives global regions,
         large k localised ones.
     k_source : int, optional
-        Basis size on M, default ``max(10 k, 100)`` capped by the mesh size.
+        Basis size on M, default :func:`default_k_source`: ``max(10 k, 100)``
+        capped by the mesh size.
     measure : str, array or tuple
-        ``"area"`` (default), ``"hks"``, ``"barycentric"`` or a positive
-        per-vertex array; a tuple ``(source_measure, target_measure)`` gives
-        different measures on the two shapes.
+        A name from :data:`mapwidget.measures.MEASURES` (``"area"``, the
+        default, ``"barycentric"``, ``"hks"``) or a positive per-vertex array;
+        a tuple ``(source_measure, target_measure)`` gives different measures
+        on the two shapes.
     normalize : bool
         Scale each measure to total mass 1 (default).
-    solver : {"auto", "dense", "eigsh"}
+    hks_time : float
+        Diffusion time of the ``"hks"`` measure, for shapes scaled to unit area.
+    solver : {"auto", "dense", "eigsh", "slicing"}
+        The eigensolver; see the table in :mod:`mapwidget.solvers`.
     cache : bool
         Use the on-disk basis cache.
     progress : bool, optional
@@ -340,17 +421,113 @@ def analyze_map(source, target, t, k=30, k_source=None, measure="area", normaliz
     source = as_shape(source, "source")
     target = as_shape(target, "target")
     t = check_map(t, source.n_vertices, target.n_vertices)
+    k = _check_k(k, target)
+    k_source = max(k, default_k_source(k, source.n_vertices)) if k_source is None else int(k_source)
+    sb, tb = compute_bases(
+        source,
+        target,
+        k,
+        k_source,
+        measure,
+        normalize=normalize,
+        hks_time=hks_time,
+        solver=solver,
+        cache=cache,
+        progress=progress,
+    )
+    ms, mt = _split_measure(measure)
+    return MapAnalysis(source, target, t, sb, tb, k=k, measure=(_measure_label(ms), _measure_label(mt)), _checked=True)
+
+
+def _check_k(k, target):
     k = int(k)
     if k < 1:
         raise ValueError(f"k must be a positive integer, got {k}")
     if k >= target.n_vertices:
-        raise ValueError(f"k={k} but the target has only {target.n_vertices} vertices; use k <= {target.n_vertices - 1}")
-    if k_source is None:
-        k_source = max(k, default_k_source(k, source.n_vertices))
-    k_source = int(k_source)
-    sb, tb = compute_bases(source, target, k, k_source, measure, normalize=normalize, solver=solver, cache=cache, progress=progress, hks_time=hks_time)
-    ms, mt = _split_measure(measure)
-    return MapAnalysis(source, target, t, sb, tb, k=k, measure=(_measure_label(ms), _measure_label(mt)))
+        raise ValueError(
+            f"k={k} but the target has only {target.n_vertices} vertices; use k <= {target.n_vertices - 1}"
+        )
+    return k
+
+
+#: Ranks at which :func:`reconstruction_error` measures by default (those <= k, and k).
+DEFAULT_RANKS = (1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30, 40, 50, 75, 100, 125, 150, 175, 200, 250, 300)
+
+
+def reconstruction_error(
+    source: ShapeLike,
+    target: ShapeLike,
+    t: ArrayLike,
+    k: int = 200,
+    *,
+    ranks: Sequence[int] | None = None,
+    k_source: int | None = None,
+    basis: str | Sequence[str] = "singular",
+    units: str = "edges",
+    n_samples: int | None = 2000,
+    seed: int = 0,
+    **analysis_options,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Mean geodesic error of the map rebuilt from its rank-r summary (paper §4.5, Fig. 7).
+
+    Parameters
+    ----------
+    source, target : Shape-like
+    t : (n_source,) int ndarray
+    k : int
+        Scale of the functional map (paper: 200).
+    ranks : sequence of int, optional
+        Ranks r to evaluate; default those of ``DEFAULT_RANKS`` up to k, and k.
+    k_source : int, optional
+        Basis size on the source, default as in :func:`analyze_map`
+        (``max(10 k, 100)`` capped by the mesh size). With ``k_source = k``
+        (the paper's square setting) every function of M's first k that N's
+        first k cannot represent enters the rebuild, and the error grows near
+        ``r = k``.
+    basis : {"singular", "laplace"} or sequence of them
+        Which r functions rebuild the map (see :meth:`MapAnalysis.reconstruct_map`).
+        With a sequence, ``errors`` gets one row per basis.
+    units : {"edges", "sqrt_area"}
+        Default: in units of the target's mean edge length, so 1 means "one
+        edge away" on average.
+    n_samples : int, optional
+        Source vertices at which the error is measured (all when fewer, or
+        ``None``); only their images are rebuilt.
+    seed : int
+        Seed of the sample.
+    **analysis_options
+        ``measure``, ``normalize``, ``hks_time``, ``solver``, ``cache``,
+        ``progress``, as in :func:`analyze_map`.
+
+    Returns
+    -------
+    ranks : (m,) int ndarray
+    errors : (m,) ndarray, or (len(basis), m) for a sequence of bases
+        Mean error for each rank; at the rank equal to k every basis gives the
+        plain functional-map conversion.
+    """
+    analysis = analyze_map(source, target, t, k=k, k_source=k_source, **analysis_options)
+    k = analysis.k
+    if ranks is None:
+        ranks = [r for r in DEFAULT_RANKS if r <= k] + [k]
+    ranks = np.asarray(sorted(set(int(r) for r in ranks)))
+    for r in ranks:
+        analysis._check_r(r)
+    bases = [basis] if isinstance(basis, str) else list(basis)
+    for name in bases:
+        if name not in ("singular", "laplace"):
+            raise ValueError(f"basis must be 'singular' or 'laplace' (or a sequence of them), got {name!r}")
+    n_source = analysis.source.n_vertices
+    idx = truth_vertices(analysis.target, analysis.map, n_source, None, n_samples, seed)
+    rebuilt = []
+    for name in bases:
+        for r in ranks:
+            full = np.zeros(n_source, dtype=np.int64)
+            full[idx] = analysis.reconstruct_map(int(r), basis=name, vertices=idx)
+            rebuilt.append(full)
+    errors = errors_at(analysis.target, rebuilt, analysis.map, idx).mean(axis=1) / distance_unit(analysis.target, units)
+    errors = errors.reshape(len(bases), ranks.size)
+    return ranks, errors[0] if isinstance(basis, str) else errors
 
 
 class CollectionAnalysis:
@@ -415,7 +592,26 @@ class CollectionAnalysis:
         return f"CollectionAnalysis({self.n_maps} maps -> {self.target.name or 'target'}, k={self.k}, s in [{s[-1]:.3g}, {s[0]:.3g}])"
 
 
-def analyze_collection(sources, target, maps, k=30, k_source=None, measure="area", normalize=True, solver="auto", cache=True, progress=None, n_jobs=None):
+def _basis_job(shape, k, measure, opts, threads):
+    with limited_blas(threads):
+        return laplace_basis(shape, k, measure, **opts)
+
+
+def analyze_collection(
+    sources: Sequence[ShapeLike],
+    target: ShapeLike,
+    maps: Sequence[ArrayLike],
+    k: int = 30,
+    *,
+    k_source: int | None = None,
+    measure: MeasureLike = "area",
+    normalize: bool = True,
+    hks_time: float = DEFAULT_HKS_TIME,
+    solver: str = "auto",
+    cache: bool = True,
+    progress: bool | None = None,
+    n_jobs: int | None = None,
+) -> CollectionAnalysis:
     """Analyse a collection of maps ``T_i: S_i → target`` jointly (paper §5.1).
 
     Parameters
@@ -423,7 +619,7 @@ def analyze_collection(sources, target, maps, k=30, k_source=None, measure="area
     sources : sequence of Shape-like
     target : Shape-like
     maps : sequence of (n_source_i,) int arrays
-    k, k_source, measure, normalize, solver, cache, progress
+    k, k_source, measure, normalize, hks_time, solver, cache, progress
         As in :func:`analyze_map`; one target basis serves every map.
     n_jobs : int, optional
         Source bases are computed in parallel with joblib; ``None`` is one job
@@ -440,14 +636,18 @@ def analyze_collection(sources, target, maps, k=30, k_source=None, measure="area
         raise ValueError(f"{len(sources)} sources but {len(maps)} maps; give one map per source")
     if not sources:
         raise ValueError("a collection needs at least one (source, map) pair")
-    maps = [check_map(t, s.n_vertices, target.n_vertices, name=f"map {i}") for i, (s, t) in enumerate(zip(sources, maps))]
+    maps = [
+        check_map(t, s.n_vertices, target.n_vertices, name=f"map {i}") for i, (s, t) in enumerate(zip(sources, maps))
+    ]
+    k = _check_k(k, target)
     ms, mt = _split_measure(measure)
-    opts = dict(normalize=normalize, solver=solver, cache=cache, progress=progress)
-    tb = laplace_basis(target, k, measure=mt, **opts)
+    opts = dict(normalize=normalize, hks_time=hks_time, solver=solver, cache=cache, progress=progress)
+    tb = laplace_basis(target, k, mt, **opts)
     ks = [max(k, default_k_source(k, s.n_vertices)) if k_source is None else int(k_source) for s in sources]
-
-    from joblib import Parallel, delayed
-
-    bases = Parallel(n_jobs=n_jobs)(delayed(laplace_basis)(s, kk, measure=ms, **opts) for s, kk in zip(sources, ks))
-    analyses = [MapAnalysis(s, target, t, b, tb, k=k, measure=(_measure_label(ms), _measure_label(mt))) for s, t, b in zip(sources, maps, bases)]
+    threads = None if n_jobs in (None, 1) else blas_threads_per_job(effective_n_jobs(n_jobs))
+    bases = Parallel(n_jobs=n_jobs)(delayed(_basis_job)(s, kk, ms, opts, threads) for s, kk in zip(sources, ks))
+    labels = (_measure_label(ms), _measure_label(mt))
+    analyses = [
+        MapAnalysis(s, target, t, b, tb, k=k, measure=labels, _checked=True) for s, t, b in zip(sources, maps, bases)
+    ]
     return CollectionAnalysis(analyses)

@@ -8,13 +8,28 @@ and the CLI can check that the indicators find them.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
+import trimesh
 
-from .shape import Shape, as_shape
+from .io import as_shape
+from .metrics import geodesic_distances
+from .nearest import nearest_neighbors
+from .shape import Shape
 
-__all__ = ["data_path", "DemoData", "icosphere", "sphere_north_pole", "creature", "demo_pair", "collapse_patch", "geodesic_ball"]
+__all__ = [
+    "data_path",
+    "DemoData",
+    "icosphere",
+    "sphere_north_pole",
+    "creature",
+    "demo_pair",
+    "collapse_patch",
+    "geodesic_ball",
+]
 
 
 def data_path(*parts):
@@ -30,9 +45,6 @@ def data_path(*parts):
     --------
     >>> path = data_path("sumner", "cat-00.off")  # None unless the data is there
     """
-    import os
-    from pathlib import Path
-
     root = os.environ.get("MAPWIDGET_DATA", "").strip()
     if not root:
         return None
@@ -67,16 +79,12 @@ class DemoData:
 
 def icosphere(subdivisions=3, radius=1.0, name="sphere"):
     """Unit icosphere (trimesh), as a Shape."""
-    import trimesh
-
     m = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
     return Shape(m.vertices, m.faces, name=name)
 
 
 def geodesic_ball(shape, center, radius):
     """(n_vertices,) bool mask of vertices within graph distance ``radius`` of ``center``."""
-    from .metrics import geodesic_distances
-
     shape = as_shape(shape)
     return geodesic_distances(shape, [int(center)])[0] <= radius
 
@@ -137,7 +145,17 @@ def sphere_north_pole(subdivisions=4, fraction=0.03, seed=0):
     sent[rng.choice(candidates, size=max(1, int(round(fraction * n))), replace=False)] = True
     t = np.arange(n)
     t[sent] = pole
-    return DemoData(sphere, sphere, t, {"source_sent": sent}, {"pole": pole, "fraction": fraction, "description": "identity map of a sphere with scattered vertices sent to the north pole (paper Fig. 3)"})
+    return DemoData(
+        sphere,
+        sphere,
+        t,
+        {"source_sent": sent},
+        {
+            "pole": pole,
+            "fraction": fraction,
+            "description": "identity map of a sphere with scattered vertices sent to the north pole (paper Fig. 3)",
+        },
+    )
 
 
 # A four-legged creature as a star-shaped surface: a body ellipsoid with smooth
@@ -181,7 +199,7 @@ def creature(subdivisions=4, name="creature"):
     return Shape(v, sphere.faces[:, [0, 1, 2]], name=name), limbs
 
 
-def demo_pair(subdivisions=4, inflate=1.6, patch_radius=0.35, seed=0):
+def demo_pair(subdivisions=4, inflate=1.6, patch_radius=0.35):
     """A creature and a posed, partly inflated copy, with a map carrying two defects.
 
     Defects planted in the map source → target:
@@ -231,13 +249,11 @@ def demo_pair(subdivisions=4, inflate=1.6, patch_radius=0.35, seed=0):
     dest = geodesic_ball(source, dst_tip, patch_radius)
     t = np.arange(source.n_vertices)
     # rigidly carry the patch's offsets from its tip to the other tip, then snap
-    from scipy.spatial import cKDTree
-
     offsets = source.vertices[patch] - source.vertices[src_tip]
     offsets[:, 0] *= -1.0  # the back leg faces the other way along the body
     offsets[:, 2] *= -1.0  # and sits on the other side
     dest_idx = np.flatnonzero(dest)
-    near = cKDTree(source.vertices[dest_idx]).query(source.vertices[dst_tip] + offsets)[1]
+    near = nearest_neighbors(source.vertices[dest_idx], source.vertices[dst_tip] + offsets)
     t[patch] = dest_idx[near]
     masks = {
         "target_inflated": head_mask,

@@ -15,14 +15,16 @@ to the coefficients of ``w ∘ T`` on M (in the k_source-function basis Φ_M).
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
+from numpy.typing import ArrayLike
 
+from .nearest import nearest_neighbors
 from .shape import check_map
+from .spectrum import LaplaceBasis
 
 __all__ = ["functional_map", "pullback", "spectral_to_pointwise"]
 
 
-def pullback(w, t):
+def pullback(w: ArrayLike, t: ArrayLike) -> np.ndarray:
     """``w ∘ T``: values of target functions at the images of source vertices.
 
     Parameters
@@ -37,7 +39,7 @@ def pullback(w, t):
     return np.asarray(w)[np.asarray(t)]
 
 
-def functional_map(source_basis, target_basis, t):
+def functional_map(source_basis: LaplaceBasis, target_basis: LaplaceBasis, t: ArrayLike) -> np.ndarray:
     """The functional map ``C = Φ_Mᵀ F_M Φ_N[t, :]`` of a point-to-point map.
 
     Parameters
@@ -54,11 +56,12 @@ def functional_map(source_basis, target_basis, t):
     -------
     C : (k_source, k) ndarray
     """
-    t = check_map(t, source_basis.n_vertices, target_basis.n_vertices)
+    # validated, but the coverage warning belongs to the analysis entry points
+    t = check_map(t, source_basis.n_vertices, target_basis.n_vertices, warn_coverage=False)
     return source_basis.project(target_basis.eigenvectors[t])
 
 
-def spectral_to_pointwise(source_embedding, target_embedding):
+def spectral_to_pointwise(source_embedding: ArrayLike, target_embedding: ArrayLike) -> np.ndarray:
     """Nearest-neighbour map from two spectral embeddings.
 
     Parameters
@@ -69,7 +72,8 @@ def spectral_to_pointwise(source_embedding, target_embedding):
     Returns
     -------
     t : (n_source,) int ndarray
-        For each source vertex, the target vertex whose embedding is nearest.
+        For each source vertex, the target vertex whose embedding is nearest;
+        of several equally near ones (within round-off), the lowest index (see
+        :func:`mapwidget.nearest.nearest_neighbors`).
     """
-    tree = cKDTree(np.ascontiguousarray(target_embedding))
-    return tree.query(np.ascontiguousarray(source_embedding), workers=-1)[1].astype(np.int64)
+    return nearest_neighbors(target_embedding, source_embedding)

@@ -10,10 +10,20 @@ import warnings
 
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 
-from .shape import MeshWarning
+from .exceptions import MeshWarning
 
-__all__ = ["stiffness", "mass", "cotangents", "NEEDLE_RATIO"]
+__all__ = [
+    "stiffness",
+    "mass",
+    "cotangents",
+    "face_cross",
+    "face_areas",
+    "face_normals",
+    "vertex_normals",
+    "NEEDLE_RATIO",
+]
 
 #: A triangle whose doubled area is below ``NEEDLE_RATIO * longest_edge**2`` is
 #: treated as having that doubled area when its cotangents are formed. This keeps
@@ -33,7 +43,46 @@ def _check(vertices, faces):
     return v, f
 
 
-def cotangents(vertices, faces, warn=True):
+def face_cross(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:
+    """``(v1 − v0) × (v2 − v0)`` for each triangle: the normal, with length twice the area.
+
+    Parameters
+    ----------
+    vertices : (n_vertices, 3) array_like
+    faces : (n_faces, 3) array_like of int
+
+    Returns
+    -------
+    (n_faces, 3) ndarray
+    """
+    v, f = _check(vertices, faces)
+    return np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+
+
+def face_areas(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:
+    """(n_faces,) ndarray: the area of each triangle."""
+    return 0.5 * np.linalg.norm(face_cross(vertices, faces), axis=1)
+
+
+def face_normals(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:
+    """(n_faces, 3) ndarray: unit normals (right-hand rule); zero for zero-area faces."""
+    n = face_cross(vertices, faces)
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    return n / np.where(length > 0, length, 1.0)
+
+
+def vertex_normals(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:
+    """(n_vertices, 3) ndarray: area-weighted vertex normals, unit length (zero where undefined)."""
+    v, f = _check(vertices, faces)
+    fn = face_cross(v, f)  # area weighting comes from the length
+    n = np.zeros_like(v)
+    for c in range(3):
+        np.add.at(n, f[:, c], fn)
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    return n / np.where(length > 0, length, 1.0)
+
+
+def cotangents(vertices: ArrayLike, faces: ArrayLike, warn: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Cotangent of each corner angle.
 
     Parameters
@@ -53,8 +102,7 @@ def cotangents(vertices, faces, warn=True):
     p = [v[f[:, c]] for c in range(3)]
     # edge vectors leaving each corner towards the next two corners
     cot = np.empty((f.shape[0], 3))
-    cross = np.cross(p[1] - p[0], p[2] - p[0])
-    double_area = np.linalg.norm(cross, axis=1)
+    double_area = np.linalg.norm(face_cross(v, f), axis=1)
     longest = np.max(
         [np.sum((p[1] - p[0]) ** 2, 1), np.sum((p[2] - p[1]) ** 2, 1), np.sum((p[0] - p[2]) ** 2, 1)],
         axis=0,
@@ -77,7 +125,7 @@ def cotangents(vertices, faces, warn=True):
     return cot, double_area
 
 
-def stiffness(vertices, faces):
+def stiffness(vertices: ArrayLike, faces: ArrayLike) -> sp.csr_matrix:
     """Cotangent stiffness matrix W (the weak Laplacian).
 
     ``W[i, j] = -(cot a_ij + cot b_ij) / 2`` for an edge ``ij`` and
@@ -115,7 +163,7 @@ def stiffness(vertices, faces):
     return W
 
 
-def mass(vertices, faces, kind="voronoi"):
+def mass(vertices: ArrayLike, faces: ArrayLike, kind: str = "voronoi") -> np.ndarray:
     """Lumped vertex areas.
 
     Parameters
@@ -137,7 +185,7 @@ def mass(vertices, faces, kind="voronoi"):
     v, f = _check(vertices, faces)
     n = v.shape[0]
     if kind == "barycentric":
-        area = 0.5 * np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1)
+        area = face_areas(v, f)
         return np.bincount(f.ravel(), weights=np.repeat(area / 3.0, 3), minlength=n)
     if kind != "voronoi":
         raise ValueError(f"mass kind must be 'voronoi' or 'barycentric', got {kind!r}")

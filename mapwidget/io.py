@@ -10,12 +10,25 @@ from __future__ import annotations
 import os
 import warnings
 from pathlib import Path
+from typing import Any, Union
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .shape import MeshWarning, Shape
+from .exceptions import MapWarning, MeshWarning
+from .nearest import nearest_neighbors
+from .shape import Shape, _as_index_array
 
-__all__ = ["load_shape", "load_map", "save_map", "map_from_vts", "load_vts"]
+#: What every ``source``, ``target`` or ``shape`` argument accepts: a Shape, an
+#: object with ``vertices`` and ``faces`` (trimesh, pyFM), a ``(vertices, faces)``
+#: pair or a mesh file path (see :func:`as_shape`).
+ShapeLike = Union[Shape, "tuple[ArrayLike, ArrayLike]", str, os.PathLike, Any]
+
+__all__ = ["ShapeLike", "as_shape", "load_shape", "load_map", "save_map", "map_from_vts", "load_vts"]
+
+
+def _count(n, one, many):
+    return f"{n} {one if n == 1 else many}"
 
 
 def _fail(path, line, msg):
@@ -26,7 +39,7 @@ def _fail(path, line, msg):
 def _content_lines(path):
     """(line_number, text) for each line that is not blank or a comment."""
     try:
-        with open(path, "r", encoding="utf-8", errors="replace") as fh:
+        with open(path, encoding="utf-8", errors="replace") as fh:
             raw = fh.readlines()
     except OSError as exc:
         raise OSError(f"cannot read {path}: {exc.strerror or exc}") from exc
@@ -128,7 +141,11 @@ def _read_obj(path):
                 # OBJ is 1-based; negative indices count back from the latest vertex
                 j = j - 1 if j > 0 else len(verts) + j
                 if j < 0 or j >= len(verts):
-                    raise _fail(path, no, f"face refers to vertex {tok.split('/')[0]}, but only {len(verts)} vertices are defined so far")
+                    raise _fail(
+                        path,
+                        no,
+                        f"face refers to vertex {tok.split('/')[0]}, but only {len(verts)} vertices are defined so far",
+                    )
                 idx.append(j)
             if len(idx) < 3:
                 raise _fail(path, no, f"a face needs at least 3 vertices, found {text[:60]!r}")
@@ -140,14 +157,51 @@ def _read_obj(path):
     return np.asarray(verts), polys
 
 
+def as_shape(obj: object, role: str = "shape") -> Shape:
+    """Coerce a Shape, a mesh object, a ``(vertices, faces)`` pair or a file path.
+
+    Parameters
+    ----------
+    obj : Shape, mesh object, tuple of (vertices, faces), str or os.PathLike
+        A mesh object is anything with ``vertices`` and ``faces`` attributes
+        (``trimesh.Trimesh``, pyFM's ``TriMesh``); it is read by those two
+        attributes only, so its library is not imported. Paths go through
+        :func:`load_shape`.
+    role : str
+        Used in error messages ("source", "target").
+
+    Returns
+    -------
+    Shape
+    """
+    if isinstance(obj, Shape):
+        return obj
+    if hasattr(obj, "vertices") and hasattr(obj, "faces"):
+        name = None
+        meta = getattr(obj, "metadata", None)
+        if isinstance(meta, dict):
+            name = meta.get("file_name") or meta.get("name")
+        return Shape(np.asarray(obj.vertices), np.asarray(obj.faces), name=name)
+    if isinstance(obj, (tuple, list)) and len(obj) == 2:
+        return Shape(obj[0], obj[1])
+    if isinstance(obj, (str, os.PathLike)):
+        return load_shape(obj)
+    raise TypeError(
+        f"{role} must be a mapwidget.Shape, a trimesh.Trimesh, a (vertices, faces) pair "
+        f"or a mesh file path, got {type(obj).__name__}"
+    )
+
+
 def _as_path(path, what):
     if path is None:
         # datasets.data_path returns None when $MAPWIDGET_DATA lacks the file
-        raise TypeError(f"expected a {what} file path, got None (if it came from datasets.data_path, MAPWIDGET_DATA is unset or lacks the file)")
+        raise TypeError(
+            f"expected a {what} file path, got None (if it came from datasets.data_path, MAPWIDGET_DATA is unset or lacks the file)"
+        )
     return Path(path)
 
 
-def load_shape(path, name=None) -> Shape:
+def load_shape(path: str | os.PathLike, name: str | None = None) -> Shape:
     """Read a triangle mesh, keeping the vertex order of the file.
 
     Parameters
@@ -155,7 +209,9 @@ def load_shape(path, name=None) -> Shape:
     path : str or os.PathLike
         OFF and OBJ are parsed directly; PLY, STL and other formats go through
         ``trimesh.load(path, process=False)``. Polygons are fan-triangulated
-        with a :class:`MeshWarning`.
+        with a :class:`MeshWarning`. STL has no shared vertices: corners at one
+        position are merged, numbered in order of first appearance, with a
+        :class:`MeshWarning` (an index map cannot refer to an STL file's order).
     name : str, optional
         Default: the file name without its extension.
 
@@ -178,9 +234,13 @@ def load_shape(path, name=None) -> Shape:
         verts, polys = _read_obj(path)
     else:
         verts, polys = _read_with_trimesh(path)
+        if suffix == ".stl":
+            verts, polys = _merge_stl_corners(path, verts, polys)
     faces, n_split = _fan(polys) if isinstance(polys, list) else (polys, 0)
     if n_split:
-        warnings.warn(f"{path}: {n_split} polygons with more than 3 corners were split into triangles", MeshWarning, stacklevel=2)
+        warnings.warn(
+            f"{path}: {n_split} polygons with more than 3 corners were split into triangles", MeshWarning, stacklevel=2
+        )
     if faces.shape[0] == 0:
         raise _fail(path, None, "the mesh has no faces; mapwidget needs a triangle mesh")
     try:
@@ -189,7 +249,31 @@ def load_shape(path, name=None) -> Shape:
         raise ValueError(f"{path}: {exc}") from None
 
 
+def _merge_stl_corners(path, verts, faces):
+    """Corners of an STL file at one position become one vertex, in order of first appearance.
+
+    STL stores three corners per triangle and no shared vertices, so without
+    this every triangle would be its own component and the spectrum garbage.
+    """
+    uniq, first, inverse = np.unique(verts, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")
+    relabel = np.empty(uniq.shape[0], dtype=np.int64)
+    relabel[order] = np.arange(uniq.shape[0])
+    merged = verts[np.sort(first)]
+    if merged.shape[0] < verts.shape[0]:
+        warnings.warn(
+            f"{path}: STL stores every triangle's corners separately; {verts.shape[0]} corners at "
+            f"{merged.shape[0]} distinct positions were merged into shared vertices, numbered in "
+            "order of first appearance. An index map made for this mesh in another format does not "
+            "refer to this order: give maps with OFF, OBJ or PLY files",
+            MeshWarning,
+            stacklevel=3,
+        )
+    return merged, relabel[inverse.ravel()][np.asarray(faces)]
+
+
 def _read_with_trimesh(path):
+    # imported on first use: trimesh takes ~0.5 s to import, and OFF/OBJ need none of it
     import trimesh
 
     try:
@@ -205,7 +289,9 @@ def _read_with_trimesh(path):
     return v, f
 
 
-def load_map(path, base=0, column=0):
+def load_map(
+    path: str | os.PathLike, base: int = 0, *, column: int | None = None, n_target: int | None = None
+) -> np.ndarray:
     """Read a point-to-point map: text (one index per line, or a column), or ``.npy``.
 
     Parameters
@@ -216,8 +302,14 @@ def load_map(path, base=0, column=0):
         ``column`` picks one. Lines starting with ``#`` are comments.
     base : {0, 1}
         Index of the first vertex in the file; 1-based files (Matlab) use 1.
-    column : int
-        Column to read from a multi-column text file.
+    column : int, optional
+        Column to read from a multi-column text file. By default the first,
+        with a :class:`MapWarning` when the file has more than one.
+    n_target : int, optional
+        Vertex count of the target. With ``base=1`` it lets a 0-based file be
+        recognised even when it has no 0: if index ``n_target`` never occurs
+        while ``1 .. n_target - 1`` all do, the data fit base 0 better, and a
+        :class:`MapWarning` says so.
 
     Returns
     -------
@@ -229,46 +321,72 @@ def load_map(path, base=0, column=0):
     if not path.exists():
         raise FileNotFoundError(f"no map file at {path}")
     if path.suffix.lower() == ".vts":
-        raise ValueError(f"{path} is a .vts correspondence file; use mapwidget.map_from_vts(source_vts, target_vts, n_source)")
+        raise ValueError(
+            f"{path} is a .vts correspondence file; use mapwidget.map_from_vts(source_vts, target_vts, n_source)"
+        )
     if path.suffix.lower() == ".npy":
         values = np.load(path, allow_pickle=False)
         if values.ndim != 1:
             raise ValueError(f"{path}: expected a 1-D array of indices, got shape {values.shape}")
-        from .shape import _as_index_array
-
         values = _as_index_array(values, str(path), "a map file holds one integer index per source vertex")
     else:
-        lines = _content_lines(path)
-        if not lines:
-            raise _fail(path, None, "the map file is empty")
-        values = np.empty(len(lines), dtype=np.int64)
-        for i, (no, text) in enumerate(lines):
-            parts = text.replace(",", " ").split()
-            try:
-                token = parts[column]
-            except IndexError:
-                raise _fail(path, no, f"expected at least {column + 1} columns, found {text[:60]!r}") from None
-            try:
-                value = float(token)
-            except ValueError:
-                hint = " (a header line? remove it)" if i == 0 else ""
-                raise _fail(path, no, f"{token[:30]!r} is not a vertex index{hint}") from None
-            if not np.isfinite(value) or value != int(value):
-                raise _fail(path, no, f"{token!r} is not a whole number")
-            values[i] = int(value)
+        values = _read_map_text(path, column)
     if base == 1:
         if values.min() < 1:
-            raise ValueError(f"{path}: base=1 was given but the file contains index {values.min()}; is it 0-based? use base=0")
+            raise ValueError(
+                f"{path}: base=1 was given but the file contains index {values.min()}; is it 0-based? use base=0"
+            )
+        if n_target is not None and n_target >= 2 and values.max() < n_target:
+            used = np.zeros(n_target + 1, dtype=bool)
+            used[values] = True
+            if used[1:n_target].all():
+                warnings.warn(
+                    f"{path}: read with base=1, but index {n_target} (the last target vertex) never "
+                    f"occurs while 1..{n_target - 1} all do: the file looks 0-based; use base=0",
+                    MapWarning,
+                    stacklevel=2,
+                )
         values = values - 1
     return values
 
 
-def save_map(path, t, base=0):
+def _read_map_text(path, column):
+    lines = _content_lines(path)
+    if not lines:
+        raise _fail(path, None, "the map file is empty")
+    n_columns = len(lines[0][1].replace(",", " ").split())
+    if column is None:
+        column = 0
+        if n_columns > 1:
+            warnings.warn(
+                f"{path}: the map file has {n_columns} columns; the first was used (pass column=1 to read another)",
+                MapWarning,
+                stacklevel=3,
+            )
+    values = np.empty(len(lines), dtype=np.int64)
+    for i, (no, text) in enumerate(lines):
+        parts = text.replace(",", " ").split()
+        try:
+            token = parts[column]
+        except IndexError:
+            raise _fail(path, no, f"expected at least {column + 1} columns, found {text[:60]!r}") from None
+        try:
+            value = float(token)
+        except ValueError:
+            hint = " (a header line? remove it)" if i == 0 else ""
+            raise _fail(path, no, f"{token[:30]!r} is not a vertex index{hint}") from None
+        if not np.isfinite(value) or value != int(value):
+            raise _fail(path, no, f"{token!r} is not a whole number")
+        values[i] = int(value)
+    return values
+
+
+def save_map(path: str | os.PathLike, t: ArrayLike, base: int = 0) -> None:
     """Write a map as text, one index per line (``base`` added)."""
     np.savetxt(path, np.asarray(t, dtype=np.int64) + int(base), fmt="%d")
 
 
-def load_vts(path):
+def load_vts(path: str | os.PathLike) -> np.ndarray:
     """Read a ``.vts`` file: 1-based vertex indices, first column, one per row.
 
     Returns
@@ -290,7 +408,12 @@ def load_vts(path):
     return out
 
 
-def map_from_vts(vts_source, vts_target, n_source, source=None):
+def map_from_vts(
+    vts_source: str | os.PathLike | ArrayLike,
+    vts_target: str | os.PathLike | ArrayLike,
+    n_source: int,
+    source: ShapeLike | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Partial ground-truth map from two ``.vts`` correspondence files.
 
     Row r of both files names the same point on the two shapes (1-based), so
@@ -320,20 +443,30 @@ def map_from_vts(vts_source, vts_target, n_source, source=None):
         raise ValueError(f"the .vts files have {a.size} and {b.size} rows; row r of each must name the same point")
     if a.min() < 1 or a.max() > n_source:
         raise ValueError(f"source .vts indices must lie in 1..{n_source} (1-based), found {a.min()}..{a.max()}")
+    # a source vertex named in several rows keeps its first row
+    _, first = np.unique(a, return_index=True)
+    if first.size < a.size:
+        dropped = np.setdiff1d(np.arange(a.size), first)
+        kept_target = np.full(n_source + 1, -1, dtype=np.int64)
+        kept_target[a[first]] = b[first]
+        conflicting = int(np.count_nonzero(kept_target[a[dropped]] != b[dropped]))
+        warnings.warn(
+            f"the source .vts names {_count(dropped.size, 'vertex', 'vertices')} more than once "
+            f"({a.size} rows, {first.size} distinct vertices); the first row of each was kept, and "
+            f"{conflicting} of the {_count(dropped.size, 'later row', 'later rows')} named another target vertex",
+            MapWarning,
+            stacklevel=2,
+        )
+    first = np.sort(first)
     t = np.full(n_source, -1, dtype=np.int64)
-    t[a - 1] = b - 1
+    t[a[first] - 1] = b[first] - 1
     mask = t >= 0
     if source is not None:
-        from scipy.spatial import cKDTree
-
-        from .shape import as_shape
-
         source = as_shape(source, "source")
         if source.n_vertices != n_source:
             raise ValueError(f"source has {source.n_vertices} vertices but n_source={n_source}")
         known = np.flatnonzero(mask)
         unknown = np.flatnonzero(~mask)
         if unknown.size:
-            near = known[cKDTree(source.vertices[known]).query(source.vertices[unknown])[1]]
-            t[unknown] = t[near]
+            t[unknown] = t[known[nearest_neighbors(source.vertices[known], source.vertices[unknown])]]
     return t, mask

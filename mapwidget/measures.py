@@ -7,66 +7,80 @@ diagonal mass matrix F of the generalized eigenproblem ``W φ = λ F φ``
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Union
 
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .geometry import mass
 from .shape import Shape
 
-__all__ = ["vertex_measure", "hks", "MEASURES", "DEFAULT_HKS_TIME"]
+#: What every ``measure`` argument accepts: a name from :data:`MEASURES`, one
+#: positive value per vertex, or a ``(source_measure, target_measure)`` pair.
+MeasureLike = Union[str, ArrayLike, "tuple[str | ArrayLike, str | ArrayLike]"]
 
-MEASURES = ("area", "barycentric", "hks")
+__all__ = ["MeasureLike", "resolve_measure", "heat_kernel_signature", "MEASURES", "DEFAULT_HKS_TIME", "HKS_K"]
+
+#: The measure names accepted wherever a ``measure=`` option is, and what each is.
+MEASURES = {
+    "area": "mixed Voronoi vertex areas (Meyer et al. 2002), as in the paper",
+    "barycentric": "a third of the area of each adjacent triangle",
+    "hks": "the area measure times the heat kernel signature h_t (extremities weigh more)",
+}
 
 #: Diffusion time of the HKS measure, for a shape scaled to unit area.
 DEFAULT_HKS_TIME = 0.01
+#: Eigenpairs of the area basis summed in the heat kernel signature.
+HKS_K = 100
 
 
-def hks(shape: Shape, time=DEFAULT_HKS_TIME, k=100, **basis_kwargs):
-    """Heat kernel signature ``h_t(x) = Σ_i exp(-λ_i t) φ_i(x)²``.
-
-    Computed from the area eigenbasis of the shape rescaled to unit area, so
-    ``time`` does not depend on the units of the mesh.
+def heat_kernel_signature(
+    eigenvalues: ArrayLike, eigenvectors: ArrayLike, time: float = DEFAULT_HKS_TIME
+) -> np.ndarray:
+    """Heat kernel signature ``h_t(x) = Σ_i exp(-λ_i t) φ_i(x)²`` from an eigenbasis.
 
     Parameters
     ----------
-    shape : Shape
+    eigenvalues : (k,) ndarray
+    eigenvectors : (n_vertices, k) ndarray
+        An area basis of the shape scaled to unit area (total mass 1), so that
+        ``time`` does not depend on the units of the mesh.
     time : float
-        Diffusion time for the unit-area shape. Small times see local curvature,
-        large times see the whole shape; the default makes limbs, ears and tails
-        weigh more than the torso.
-    k : int
-        Number of eigenpairs in the sum (capped by the mesh size).
+        Diffusion time. Small times see local curvature, large times the whole
+        shape; the default makes limbs, ears and tails weigh more than the torso.
 
     Returns
     -------
     (n_vertices,) ndarray
         Positive values; larger at protruding extremities.
     """
-    from .spectrum import laplace_basis
-
     if not np.isfinite(time) or time <= 0:
         raise ValueError(f"HKS time must be a positive number, got {time!r}")
-    k = min(int(k), shape.n_vertices - 1)
-    basis = laplace_basis(shape, k, measure="area", normalize=True, **basis_kwargs)
-    weights = np.exp(-basis.eigenvalues * time)
-    return (basis.eigenvectors**2) @ weights
+    weights = np.exp(-np.asarray(eigenvalues) * time)
+    return (np.asarray(eigenvectors) ** 2) @ weights
 
 
-def vertex_measure(shape: Shape, measure="area", normalize=True, hks_time=DEFAULT_HKS_TIME, **basis_kwargs):
+def resolve_measure(
+    shape: Shape, measure: MeasureLike = "area", *, normalize: bool = True, hks: ArrayLike | None = None
+) -> np.ndarray:
     """Resolve a measure specification to a positive per-vertex array.
+
+    :func:`mapwidget.vertex_measure` is the same with the heat kernel signature
+    computed for you; this one takes it, so that it needs no eigensolver.
 
     Parameters
     ----------
     shape : Shape
     measure : {"area", "barycentric", "hks"} or (n_vertices,) array_like
-        ``"area"``: mixed Voronoi areas (Meyer et al. 2002). ``"barycentric"``: a
-        third of each adjacent face area. ``"hks"``: the area measure multiplied
-        by the heat kernel signature, ``dμ(x) = a(x) h_t(x)`` (see :func:`hks`), so
-        extremities weigh more. An array gives the measure directly; it must be
-        finite and positive with one value per vertex.
+        A name from :data:`MEASURES`. ``"hks"`` is ``dμ(x) = a(x) h_t(x)``, the
+        area measure times the heat kernel signature (see
+        :func:`heat_kernel_signature`). An array gives the measure directly; it
+        must be finite and positive with one value per vertex.
     normalize : bool
         Scale the measure to total mass 1 (default), so that an isometry up to
         global scale has all singular values close to 1.
-    hks_time : float
-        Diffusion time for ``"hks"``, relative to the unit-area shape.
+    hks : (n_vertices,) array_like, optional
+        The heat kernel signature ``h_t`` of ``shape``, which ``"hks"`` needs.
 
     Returns
     -------
@@ -77,14 +91,17 @@ def vertex_measure(shape: Shape, measure="area", normalize=True, hks_time=DEFAUL
         if measure == "area":
             mu = shape.voronoi_mass.copy()
         elif measure == "barycentric":
-            from .geometry import mass
-
             mu = mass(shape.vertices, shape.faces, kind="barycentric")
         elif measure == "hks":
-            mu = shape.voronoi_mass * hks(shape, hks_time, **basis_kwargs)
+            if hks is None:
+                raise ValueError(
+                    "the 'hks' measure needs the shape's heat kernel signature: "
+                    "use mapwidget.vertex_measure(shape, 'hks'), which computes it"
+                )
+            mu = shape.voronoi_mass * np.asarray(hks, dtype=np.float64)
         else:
             raise ValueError(
-                f"unknown measure {measure!r}; use one of {', '.join(MEASURES)} or an "
+                f"unknown measure {measure!r}; use one of {', '.join(map(repr, MEASURES))} or an "
                 "array with one positive value per vertex"
             )
         # Vertices no face uses have zero area; the spectrum solves without them.
@@ -96,8 +113,7 @@ def vertex_measure(shape: Shape, measure="area", normalize=True, hks_time=DEFAUL
         mu = mu.astype(np.float64).ravel() if mu.ndim == 2 and 1 in mu.shape else mu.astype(np.float64)
         if mu.ndim != 1 or mu.shape[0] != shape.n_vertices:
             raise ValueError(
-                f"{label} has shape {mu.shape} but the shape has {shape.n_vertices} "
-                "vertices; give one value per vertex"
+                f"{label} has shape {mu.shape} but the shape has {shape.n_vertices} vertices; give one value per vertex"
             )
         if not np.all(np.isfinite(mu)):
             i = int(np.flatnonzero(~np.isfinite(mu))[0])

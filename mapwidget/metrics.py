@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 from scipy.sparse.csgraph import dijkstra
 from scipy.sparse.linalg import spsolve
 
-from .shape import as_shape, check_map
+from .io import ShapeLike, as_shape
+from .shape import check_map
 
 __all__ = [
     "area_distortion",
@@ -21,15 +23,15 @@ __all__ = [
     "coverage",
     "geodesic_distances",
     "geodesic_error",
-    "reconstruction_error",
     "detection_auc",
+    "support_area",
     "UNITS",
 ]
 
 UNITS = ("edges", "sqrt_area")
 
 
-def area_distortion(source_mass, target_mass, t):
+def area_distortion(source_mass: ArrayLike, target_mass: ArrayLike, t: ArrayLike) -> np.ndarray:
     """Naive per-vertex area distortion ``d(x) = μ_M(x) / μ_N(T(x))`` (paper Fig. 2c).
 
     Parameters
@@ -47,7 +49,7 @@ def area_distortion(source_mass, target_mass, t):
     return np.asarray(source_mass) / np.asarray(target_mass)[t]
 
 
-def smoothed_area_distortion(shape, distortion, time=None):
+def smoothed_area_distortion(shape: ShapeLike, distortion: ArrayLike, time: float | None = None) -> np.ndarray:
     """Heat-diffused distortion (paper Fig. 2d): one implicit step ``(F + tW)⁻¹ F d``.
 
     Parameters
@@ -67,13 +69,13 @@ def smoothed_area_distortion(shape, distortion, time=None):
     return spsolve((F + time * shape.stiffness).tocsc(), F @ d)
 
 
-def orthogonality_error(C):
+def orthogonality_error(C: ArrayLike) -> float:
     """``‖CᵀC − I‖_F`` for a ``(k_source, k)`` functional map."""
     C = np.asarray(C)
     return float(np.linalg.norm(C.T @ C - np.eye(C.shape[1])))
 
 
-def coverage(t, target, measure=None):
+def coverage(t: ArrayLike, target: ShapeLike, measure: ArrayLike | None = None) -> float:
     """Fraction of the target's measure that the map reaches.
 
     Parameters
@@ -95,7 +97,8 @@ def coverage(t, target, measure=None):
     return float(mu[hit].sum() / mu.sum())
 
 
-def _unit(shape, units):
+def distance_unit(shape, units):
+    """The length that distances in ``units`` are divided by on ``shape``."""
     if units == "edges":
         return shape.mean_edge_length
     if units == "sqrt_area":
@@ -103,7 +106,7 @@ def _unit(shape, units):
     raise ValueError(f"units must be one of {UNITS}, got {units!r}")
 
 
-def geodesic_distances(shape, sources):
+def geodesic_distances(shape: ShapeLike, sources: ArrayLike) -> np.ndarray:
     """Graph geodesic distances from each vertex in ``sources`` to every vertex.
 
     Returns
@@ -114,7 +117,15 @@ def geodesic_distances(shape, sources):
     return dijkstra(shape.graph, directed=False, indices=np.asarray(sources, dtype=np.int64))
 
 
-def geodesic_error(target, t, t_true, mask=None, units="edges", n_samples=None, seed=0):
+def geodesic_error(
+    target: ShapeLike,
+    t: ArrayLike,
+    t_true: ArrayLike,
+    mask: ArrayLike | None = None,
+    units: str = "edges",
+    n_samples: int | None = None,
+    seed: int = 0,
+) -> tuple[np.ndarray, np.ndarray]:
     """Per-vertex geodesic error of a map against a ground truth.
 
     Parameters
@@ -141,11 +152,11 @@ def geodesic_error(target, t, t_true, mask=None, units="edges", n_samples=None, 
     target = as_shape(target, "target")
     n_source = len(np.asarray(t))
     t = check_map(t, n_source, target.n_vertices, warn_coverage=False)
-    idx = _sample_truth(target, t_true, n_source, mask, n_samples, seed)
-    return _errors_at(target, [t], t_true, idx)[0] / _unit(target, units), idx
+    idx = truth_vertices(target, t_true, n_source, mask, n_samples, seed)
+    return errors_at(target, [t], t_true, idx)[0] / distance_unit(target, units), idx
 
 
-def _sample_truth(target, t_true, n_source, mask, n_samples, seed):
+def truth_vertices(target, t_true, n_source, mask, n_samples, seed):
     """Source vertices where the ground truth is checked and, optionally, sampled."""
     idx = np.arange(n_source) if mask is None else np.flatnonzero(np.asarray(mask, dtype=bool))
     # only the entries under the mask are ground truth (map_from_vts leaves -1 elsewhere)
@@ -157,7 +168,7 @@ def _sample_truth(target, t_true, n_source, mask, n_samples, seed):
     return idx
 
 
-def _errors_at(target, maps, t_true, idx):
+def errors_at(target, maps, t_true, idx):
     """(len(maps), idx.size) graph distances from ``t_true[idx]`` to each map's ``t[idx]``.
 
     The distance rows from the true images are computed once and shared by all
@@ -176,52 +187,7 @@ def _errors_at(target, maps, t_true, idx):
     return errors
 
 
-def reconstruction_error(source, target, t, k=200, ranks=None, k_source=None, basis="singular", units="edges", n_samples=2000, seed=0, **analysis_kwargs):
-    """Mean geodesic error of the map rebuilt from its rank-r summary (paper §4.5, Fig. 7).
-
-    Parameters
-    ----------
-    source, target : Shape-like
-    t : (n_source,) int ndarray
-    k : int
-        Scale of the functional map (paper: 200).
-    ranks : sequence of int, optional
-        Ranks r to evaluate; default a spread from 1 to k.
-    k_source : int, optional
-        Default ``k`` (the paper's square ``k x k`` setting).
-    basis : {"singular", "laplace"} or sequence of them
-        Which r functions rebuild the map (see :meth:`MapAnalysis.reconstruct_map`).
-        With a sequence, ``errors`` gets one row per basis.
-    units : {"edges", "sqrt_area"}
-        Default: in units of the target's mean edge length, so 1 means "one
-        edge away" on average.
-    n_samples : int, optional
-        Source vertices at which the error is measured (all when fewer).
-
-    Returns
-    -------
-    ranks : (m,) int ndarray
-    errors : (m,) ndarray, or (len(basis), m) for a sequence of bases
-        Mean error for each rank; at the rank equal to k every basis gives the
-        plain functional-map conversion.
-    """
-    from .analysis import analyze_map
-
-    analysis = analyze_map(source, target, t, k=k, k_source=k if k_source is None else k_source, **analysis_kwargs)
-    if ranks is None:
-        ranks = [r for r in (1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30, 40, 50, 75, 100, 125, 150, 175, 200, 250, 300) if r <= k]
-        if ranks[-1] != k:
-            ranks.append(k)
-    ranks = np.asarray(sorted(set(int(r) for r in ranks)))
-    bases = [basis] if isinstance(basis, str) else list(basis)
-    rebuilt = [analysis.reconstruct_map(int(r), basis=name) for name in bases for r in ranks]
-    idx = _sample_truth(analysis.target, analysis.map, analysis.source.n_vertices, None, n_samples, seed)
-    errors = _errors_at(analysis.target, rebuilt, analysis.map, idx).mean(axis=1) / _unit(analysis.target, units)
-    errors = errors.reshape(len(bases), ranks.size)
-    return ranks, errors[0] if isinstance(basis, str) else errors
-
-
-def support_area(w, mass, energy=0.5):
+def support_area(w: ArrayLike, mass, energy: float = 0.5) -> float:
     """Fraction of the surface that holds ``energy`` of a function's squared norm.
 
     A measure of how localised an indicator is (paper Fig. 4): about 0.5 for a
@@ -254,13 +220,14 @@ def support_area(w, mass, energy=0.5):
     return float(mass[order[:n]].sum() / mass.sum())
 
 
-def detection_auc(scores, labels):
+def detection_auc(scores: ArrayLike, labels: ArrayLike) -> float:
     """Area under the ROC curve of ``scores`` for the boolean ``labels``.
 
     The probability that a random positive scores above a random negative
     (ties count a half). 1 means the scores separate the planted region
     perfectly, 0.5 is chance.
     """
+    # imported here, not at the top: scipy.stats alone takes ~0.35 s to import
     from scipy.stats import rankdata
 
     scores = np.asarray(scores, dtype=np.float64)

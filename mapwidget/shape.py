@@ -14,17 +14,14 @@ from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 from scipy.sparse.csgraph import connected_components
 
-__all__ = ["Shape", "as_shape", "check_map", "MapWarning", "MeshWarning"]
+from .exceptions import MapWarning, MeshWarning
+from .geometry import face_areas, mass, stiffness
+from .nearest import nearest_neighbors
 
-
-class MeshWarning(UserWarning):
-    """A mesh was accepted but changed or flagged (quads split, degenerate faces)."""
-
-
-class MapWarning(UserWarning):
-    """A map was accepted but looks suspicious (low coverage of the target)."""
+__all__ = ["Shape", "check_map", "SolveLayout"]
 
 
 def _as_index_array(values, what, fix):
@@ -37,9 +34,7 @@ def _as_index_array(values, what, fix):
     if arr.dtype.kind == "f":
         if not np.all(np.isfinite(arr)):
             bad = np.flatnonzero(~np.isfinite(arr.ravel()))[0]
-            raise ValueError(
-                f"{what} has a non-finite entry (NaN or inf) at position {bad} ({fix})"
-            )
+            raise ValueError(f"{what} has a non-finite entry (NaN or inf) at position {bad} ({fix})")
         rounded = np.rint(arr)
         if not np.array_equal(rounded, arr):
             bad = np.flatnonzero((rounded != arr).ravel())[0]
@@ -84,9 +79,7 @@ class Shape:
         if v.dtype == object or v.dtype.kind not in "iuf":
             raise ValueError(f"{label}: vertices must be numeric, got dtype {v.dtype}")
         if v.ndim != 2 or v.shape[1] != 3:
-            raise ValueError(
-                f"{label}: vertices must have shape (n_vertices, 3), got {v.shape}"
-            )
+            raise ValueError(f"{label}: vertices must have shape (n_vertices, 3), got {v.shape}")
         v = np.ascontiguousarray(v, dtype=np.float64)
         if not np.all(np.isfinite(v)):
             rows = np.flatnonzero(~np.all(np.isfinite(v), axis=1))
@@ -99,10 +92,7 @@ class Shape:
 
         f = np.asarray(faces)
         if f.ndim != 2 or f.shape[0] == 0:
-            raise ValueError(
-                f"{label}: faces must have shape (n_faces, 3) with at least one face, "
-                f"got {f.shape}"
-            )
+            raise ValueError(f"{label}: faces must have shape (n_faces, 3) with at least one face, got {f.shape}")
         f = _as_index_array(f, f"{label}: faces", "faces are 0-based vertex indices")
         if f.shape[1] == 4:
             warnings.warn(
@@ -122,8 +112,7 @@ class Shape:
             row = int(np.flatnonzero(np.any((f < 0) | (f >= n), axis=1))[0])
             hint = " (1-based faces? subtract 1)" if f.min() >= 1 and f.max() == n else ""
             raise ValueError(
-                f"{label}: face {row} indexes vertex {bad}, but the mesh has {n} "
-                f"vertices (valid: 0..{n - 1}){hint}"
+                f"{label}: face {row} indexes vertex {bad}, but the mesh has {n} vertices (valid: 0..{n - 1}){hint}"
             )
         repeated = (f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
         if repeated.any():
@@ -176,10 +165,7 @@ class Shape:
     @cached_property
     def face_areas(self):
         """(n_faces,) ndarray: area of each triangle."""
-        v = self.vertices
-        f = self.faces
-        cross = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
-        return 0.5 * np.linalg.norm(cross, axis=1)
+        return face_areas(self.vertices, self.faces)
 
     @cached_property
     def area(self) -> float:
@@ -229,7 +215,14 @@ class Shape:
         inverse = inverse.ravel()
         n_reduced = pos.shape[0]
         if n_reduced == self.n_vertices:
-            return SolveLayout(np.arange(self.n_vertices), self.vertices, self.faces, np.ones(self.n_vertices, np.int64), ~self.referenced, True)
+            return SolveLayout(
+                np.arange(self.n_vertices),
+                self.vertices,
+                self.faces,
+                np.ones(self.n_vertices, np.int64),
+                ~self.referenced,
+                True,
+            )
         # keep the reduced vertices in original order of first appearance
         order = np.argsort(first, kind="stable")
         relabel = np.empty(n_reduced, np.int64)
@@ -242,25 +235,18 @@ class Shape:
         faces = faces[keep]
         unreferenced = ~self.referenced
         if unreferenced.any():
-            from scipy.spatial import cKDTree
-
-            near = cKDTree(vertices).query(self.vertices[unreferenced])[1]
-            rep[unreferenced] = near
+            rep[unreferenced] = nearest_neighbors(vertices, self.vertices[unreferenced])
         multiplicity = np.bincount(rep[used], minlength=n_reduced)
         return SolveLayout(rep, vertices, faces, multiplicity, unreferenced, False)
 
     @cached_property
     def stiffness(self):
         """(n, n) sparse csr_matrix: cotangent stiffness, see :func:`mapwidget.geometry.stiffness`."""
-        from .geometry import stiffness
-
         return stiffness(self.vertices, self.faces)
 
     @cached_property
     def voronoi_mass(self):
         """(n,) ndarray: mixed Voronoi vertex areas, see :func:`mapwidget.geometry.mass`."""
-        from .geometry import mass
-
         return mass(self.vertices, self.faces, kind="voronoi")
 
     @cached_property
@@ -274,7 +260,7 @@ class Shape:
         return h.hexdigest()
 
     def to_trimesh(self):
-        import trimesh
+        import trimesh  # on first use: ~0.5 s to import
 
         return trimesh.Trimesh(self.vertices.copy(), self.faces.copy(), process=False)
 
@@ -292,38 +278,7 @@ class SolveLayout(NamedTuple):
         return int((self.multiplicity - 1).sum())
 
 
-def as_shape(obj, role="shape") -> Shape:
-    """Coerce a Shape, a ``trimesh.Trimesh``, a ``(vertices, faces)`` pair or a path.
-
-    Parameters
-    ----------
-    obj : Shape, trimesh.Trimesh, tuple of (vertices, faces), str or os.PathLike
-    role : str
-        Used in error messages ("source", "target").
-    """
-    if isinstance(obj, Shape):
-        return obj
-    if hasattr(obj, "vertices") and hasattr(obj, "faces"):
-        name = None
-        meta = getattr(obj, "metadata", None)
-        if isinstance(meta, dict):
-            name = meta.get("file_name") or meta.get("name")
-        return Shape(np.asarray(obj.vertices), np.asarray(obj.faces), name=name)
-    if isinstance(obj, (tuple, list)) and len(obj) == 2:
-        return Shape(obj[0], obj[1])
-    import os
-
-    if isinstance(obj, (str, os.PathLike)):
-        from .io import load_shape
-
-        return load_shape(obj)
-    raise TypeError(
-        f"{role} must be a mapwidget.Shape, a trimesh.Trimesh, a (vertices, faces) pair "
-        f"or a mesh file path, got {type(obj).__name__}"
-    )
-
-
-def check_map(t, n_source, n_target, name="map", warn_coverage=True):
+def check_map(t: ArrayLike, n_source: int, n_target: int, name: str = "map", warn_coverage: bool = True) -> np.ndarray:
     """Validate a point-to-point map and return it as an int64 array.
 
     Parameters
@@ -343,9 +298,7 @@ def check_map(t, n_source, n_target, name="map", warn_coverage=True):
     if arr.ndim == 2 and 1 in arr.shape:
         arr = arr.ravel()
     if arr.ndim != 1:
-        raise ValueError(
-            f"{name} must be a 1-D array of target vertex indices, got shape {arr.shape}"
-        )
+        raise ValueError(f"{name} must be a 1-D array of target vertex indices, got shape {arr.shape}")
     if arr.size == 0:
         raise ValueError(
             f"{name} is empty, but the source shape has {n_source} vertices; "

@@ -1,46 +1,85 @@
 """Generalized symmetric eigensolvers for ``W φ = λ F φ`` with diagonal F.
 
-Three solvers, all returning the k smallest pairs, F-orthonormal, with fixed signs:
+Every solver returns the k smallest pairs, F-orthonormal, with fixed signs.
+This is the one table of the values that every ``solver=`` option accepts
+(:data:`SOLVERS` holds the same in code):
 
-``"dense"``
-    LAPACK on the full matrix; for small meshes.
-``"eigsh"``
-    ARPACK in shift-invert mode about one shift near 0, as in pyFM, geomfum and
-    most research code. Kept as the reference and fallback.
-``"slicing"`` (default for large meshes and k > 128)
-    Spectrum slicing: the spectrum is cut into bands, each solved by ARPACK
-    about its own shift for a few dozen pairs. ARPACK's cost is dominated by
-    re-orthogonalising every new Lanczos vector against its whole basis
-    (memory-bound, quadratic in the basis size), so many small bands are much
-    cheaper than one large one; the sparse factorisations are cheap by
-    comparison. See :func:`slicing_eigenpairs` for why no pair at a band edge
-    is lost or counted twice.
+=============  ===============================================================
+``solver``     what it does
+=============  ===============================================================
+``"auto"``     ``"dense"`` for meshes of at most ``DENSE_MAX`` (2500) vertices or
+               when nearly all pairs are asked for; above that ``"eigsh"`` up to
+               ``SLICING_MIN_K`` (128) pairs and ``"slicing"`` for more
+``"dense"``    LAPACK on the full matrix; small meshes only (up to 20,000)
+``"eigsh"``    ARPACK in shift-invert mode about one shift near 0, as in pyFM,
+               geomfum and most research code; the reference and fallback
+``"slicing"``  spectrum slicing: the spectrum is cut into bands, each solved by
+               ARPACK about its own shift, in parallel, with Sylvester inertia
+               counts proving that no pair at a band edge is lost or repeated
+=============  ===============================================================
+
+Why slicing pays for large k: ARPACK's cost is dominated by
+re-orthogonalising every new Lanczos vector against its whole basis
+(memory-bound, quadratic in the basis size), so many small bands are much
+cheaper than one large one; the sparse factorisations are cheap by
+comparison. See :func:`slicing_eigenpairs`.
 """
 
 from __future__ import annotations
+
+import os
+from contextlib import contextmanager
 
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
+from joblib import Parallel, delayed
+from threadpoolctl import threadpool_limits
 
-__all__ = ["solve_eigenproblem", "slicing_eigenpairs", "SOLVERS", "sign_flips", "fix_signs", "mass_orthonormalize"]
+__all__ = [
+    "solve_eigenproblem",
+    "slicing_eigenpairs",
+    "resolve_solver",
+    "SOLVERS",
+    "sign_flips",
+    "fix_signs",
+    "mass_orthonormalize",
+]
 
-SOLVERS = ("auto", "dense", "eigsh", "slicing")
+#: Allowed values of ``solver=`` and what each does (the module docstring has the full table).
+SOLVERS = {
+    "auto": "dense for small meshes, eigsh up to SLICING_MIN_K pairs, slicing above",
+    "dense": "LAPACK on the full matrix (small meshes)",
+    "eigsh": "ARPACK shift-invert about one shift near 0",
+    "slicing": "spectrum slicing: bands in parallel, checked by inertia counts",
+}
+#: ``"auto"`` solves densely up to this many vertices.
 DENSE_MAX = 2500
+#: ``"dense"`` refuses meshes larger than this (an n x n matrix).
+DENSE_LIMIT = 20000
 #: Pairs asked of ARPACK per band in the slicing solver.
 BAND_SIZE = 50
 #: ``"auto"`` uses slicing from this many pairs on.
 SLICING_MIN_K = 128
 
 
+#: Entries within this relative distance of a column's largest magnitude tie
+#: for deciding its sign (a symmetric mesh gives ±v pairs equal up to round-off).
+SIGN_TIE_RTOL = 1e-6
+
+
 def sign_flips(vectors):
     """(m,) array of ±1 that makes each column's largest-magnitude entry positive.
 
-    Ties are broken towards the lowest row index, so the result is
-    deterministic for a given input.
+    Entries within ``SIGN_TIE_RTOL`` of the largest magnitude tie, and the one
+    with the lowest row index decides, so round-off (which changes with BLAS
+    thread counts) cannot flip a sign.
     """
-    idx = np.argmax(np.abs(vectors), axis=0)
+    vectors = np.asarray(vectors)
+    mag = np.abs(vectors)
+    top = mag.max(axis=0)
+    idx = np.argmax(mag >= top * (1 - SIGN_TIE_RTOL), axis=0)
     signs = np.sign(vectors[idx, np.arange(vectors.shape[1])])
     signs[signs == 0] = 1.0
     return signs
@@ -61,7 +100,7 @@ def mass_orthonormalize(vecs, mass):
 def resolve_solver(n, k, solver="auto"):
     """The concrete solver that ``solver`` names for k pairs of an n x n problem."""
     if solver not in SOLVERS:
-        raise ValueError(f"unknown solver {solver!r}; use one of {', '.join(SOLVERS)}")
+        raise ValueError(f"unknown solver {solver!r}; use one of {', '.join(map(repr, SOLVERS))}")
     if solver == "auto":
         if n <= DENSE_MAX or k >= n - 1:
             return "dense"
@@ -90,7 +129,7 @@ def _factor(W, mass, sigma):
     slicing solver prove that no eigenpair was missed.
     """
     n = W.shape[0]
-    for attempt in range(3):
+    for _ in range(3):
         A = (W - sigma * sp.diags(mass)).tocsc()
         try:
             lu = sla.splu(A, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True, "DiagPivotThresh": 0.0})
@@ -152,7 +191,9 @@ def _eigsh_band(W, mass, k, sigma, tol=0.0, deflate=None):
         spacing = np.ptp(vals) / max(k - 1, 1) or 1e-3 * (abs(sigma) + 1.0)
         sigma = sigma + (0.31 + 0.17 * attempt) * spacing
     else:
-        raise RuntimeError(f"ARPACK gave inaccurate pairs near {sigma:.4g} even after moving the shift; use solver='eigsh'")
+        raise RuntimeError(
+            f"ARPACK gave inaccurate pairs near {sigma:.4g} even after moving the shift; use solver='eigsh'"
+        )
     return vals, vecs, sigma, below
 
 
@@ -190,24 +231,42 @@ class _Band:
         return (self.vals.size - 1) / max(self.vals[-1] - self.vals[0], 1e-300)
 
 
-def _band_job(W, mass, band, sigma):
-    return _eigsh_band(W, mass, band, sigma)
+def _band_job(W, mass, band, sigma, threads=None):
+    with limited_blas(threads):
+        return _eigsh_band(W, mass, band, sigma)
 
 
 def _solve_bands(W, mass, band, sigmas, n_jobs, scale):
     if len(sigmas) == 1 or n_jobs == 1:
         out = [_band_job(W, mass, band, s) for s in sigmas]
     else:
-        from joblib import Parallel, delayed
-
-        out = Parallel(n_jobs=n_jobs)(delayed(_band_job)(W, mass, band, s) for s in sigmas)
+        threads = blas_threads_per_job(n_jobs)
+        out = Parallel(n_jobs=n_jobs)(delayed(_band_job)(W, mass, band, s, threads) for s in sigmas)
     return [_Band(v, x, s, b, scale) for v, x, s, b in out]
 
 
 def default_jobs():
-    import os
-
     return max(1, min(2, os.cpu_count() or 1))
+
+
+def blas_threads_per_job(n_jobs):
+    """BLAS threads each of ``n_jobs`` parallel workers may use: the cores shared out.
+
+    A worker left at BLAS's default takes every core, so two workers on two
+    cores run four busy threads; with OpenBLAS that made the slicing solver
+    3-4 times slower (``benchmarks/README.md``, "BLAS threads in workers").
+    """
+    return max(1, (os.cpu_count() or 1) // max(1, int(n_jobs)))
+
+
+@contextmanager
+def limited_blas(threads):
+    """Run the block with at most ``threads`` BLAS threads (no limit for None)."""
+    if threads is None:
+        yield
+        return
+    with threadpool_limits(limits=int(threads), user_api="blas"):
+        yield
 
 
 def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
@@ -370,15 +429,19 @@ def _verify(W, mass, found, checkpoints, band, extra=()):
         return int(np.count_nonzero(found.vals() < sigma)) + int(np.count_nonzero(extra < sigma))
 
     for sigma, below, bnd in checkpoints:
-        for attempt in range(4):
+        for _ in range(4):
             have = count_below(sigma)
             if have == below:
                 break
             if have > below:
-                raise RuntimeError(f"spectrum slicing found {have} eigenvalues below {sigma:.6g} but the inertia count is {below}")
+                raise RuntimeError(
+                    f"spectrum slicing found {have} eigenvalues below {sigma:.6g} but the inertia count is {below}"
+                )
             vals, vecs = found.sorted()
             near = (vals > bnd.lo) & (vals < bnd.hi)
-            new_vals, new_vecs, _, _ = _eigsh_band(W, mass, min(band, W.shape[0] - 1 - int(near.sum())), sigma, deflate=vecs[:, near])
+            new_vals, new_vecs, _, _ = _eigsh_band(
+                W, mass, min(band, W.shape[0] - 1 - int(near.sum())), sigma, deflate=vecs[:, near]
+            )
             keep = (new_vals > bnd.lo) & (new_vals < min(bnd.hi, vals.max()))
             if not keep.any():
                 break
@@ -402,7 +465,7 @@ def solve_eigenproblem(W, mass, k, solver="auto", sigma=None, progress=None):
         Positive.
     k : int
     solver : {"auto", "dense", "eigsh", "slicing"}
-        ``"auto"`` takes dense for small problems and slicing otherwise.
+        See the table in the module docstring.
     sigma : float, optional
         Shift for eigsh; default ``-0.01 / sum(mass)`` (it scales with the
         eigenvalues, which scale as 1 / area).
@@ -422,8 +485,10 @@ def solve_eigenproblem(W, mass, k, solver="auto", sigma=None, progress=None):
             f"{max_k(n, solver)} with solver {solver!r}; use k <= {max_k(n, solver)}"
         )
     if solver == "dense":
-        if n > 20000:
-            raise ValueError(f"solver 'dense' needs an n x n matrix; n={n} is too large, use 'slicing'")
+        if n > DENSE_LIMIT:
+            raise ValueError(
+                f"solver 'dense' needs an n x n matrix; n={n} is more than {DENSE_LIMIT}, use 'eigsh' or 'slicing'"
+            )
         d = 1.0 / np.sqrt(mass)
         A = W.toarray() * d[:, None] * d[None, :]
         A = 0.5 * (A + A.T)

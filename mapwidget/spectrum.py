@@ -13,15 +13,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import cache as _cache
-from .measures import vertex_measure
+from .exceptions import MeshWarning
+from .geometry import stiffness
+from .io import ShapeLike, as_shape
+from .measures import DEFAULT_HKS_TIME, HKS_K, MeasureLike, heat_kernel_signature, resolve_measure
 from .progress import progress_bar
-from .shape import MeshWarning, as_shape
-from .solvers import SOLVERS, fix_signs, max_k, residuals, resolve_solver, sign_flips, solve_eigenproblem
+from .solvers import max_k, residuals, resolve_solver, solve_eigenproblem
 
-__all__ = ["LaplaceBasis", "laplace_basis", "solve_eigenproblem", "SOLVERS", "fix_signs", "sign_flips"]
+__all__ = ["LaplaceBasis", "laplace_basis", "vertex_measure", "hks"]
 
 #: Bumped whenever a change to the solvers changes cached results.
-CACHE_VERSION = 2
+CACHE_VERSION = 3
 #: Mass given to vertices that no face uses, relative to the mean vertex mass.
 #: Positive so that F stays invertible; tiny so that they carry no weight.
 UNREFERENCED_MASS = 1e-10
@@ -57,7 +59,7 @@ class LaplaceBasis:
     def n_vertices(self) -> int:
         return self.eigenvectors.shape[0]
 
-    def truncate(self, k) -> "LaplaceBasis":
+    def truncate(self, k) -> LaplaceBasis:
         """The first ``k`` pairs (a view, nothing is re-solved)."""
         if not 1 <= k <= self.k:
             raise ValueError(f"cannot truncate a basis of {self.k} functions to {k}")
@@ -79,21 +81,35 @@ class LaplaceBasis:
         return residuals(stiffness, self.mass, self.eigenvalues, self.eigenvectors)
 
 
-def laplace_basis(shape, k, measure="area", normalize=True, solver="auto", cache=True, progress=None, hks_time=None):
+def laplace_basis(
+    shape: ShapeLike,
+    k: int,
+    measure: MeasureLike = "area",
+    *,
+    normalize: bool = True,
+    hks_time: float = DEFAULT_HKS_TIME,
+    solver: str = "auto",
+    cache: bool = True,
+    progress: bool | None = None,
+) -> LaplaceBasis:
     """Laplace–Beltrami eigenbasis of a shape under a measure.
 
     Parameters
     ----------
-    shape : Shape, trimesh.Trimesh or (vertices, faces)
+    shape : Shape, mesh object, (vertices, faces) or path
     k : int
         Number of eigenpairs (the smallest).
     measure : {"area", "barycentric", "hks"} or (n_vertices,) array_like
-        See :func:`mapwidget.measures.vertex_measure`.
+        A name from :data:`mapwidget.measures.MEASURES` or one positive value
+        per vertex (see :func:`mapwidget.measures.vertex_measure`).
     normalize : bool
         Scale the measure to total mass 1 (default).
+    hks_time : float
+        Diffusion time of the ``"hks"`` measure, for the shape scaled to unit
+        area (default :data:`mapwidget.measures.DEFAULT_HKS_TIME`).
     solver : {"auto", "dense", "eigsh", "slicing"}
-        See :mod:`mapwidget.solvers`; ``"auto"`` is dense for small meshes and
-        slicing otherwise.
+        The eigensolver; the table in :mod:`mapwidget.solvers` says what each
+        does and which one ``"auto"`` picks.
     cache : bool
         Read and write the on-disk cache (see :mod:`mapwidget.cache`).
     progress : bool, optional
@@ -117,8 +133,91 @@ def laplace_basis(shape, k, measure="area", normalize=True, solver="auto", cache
     k = int(k)
     if k < 1:
         raise ValueError(f"k must be a positive number of eigenpairs, got {k}")
-    extra = {} if hks_time is None else {"hks_time": hks_time}
-    mu = vertex_measure(shape, measure, normalize=normalize, solver=solver, cache=cache, **extra)
+    opts = dict(solver=solver, cache=cache, progress=progress)
+    mu = vertex_measure(shape, measure, normalize=normalize, hks_time=hks_time, **opts)
+    return _solve_basis(shape, k, mu, **opts)
+
+
+def vertex_measure(
+    shape: ShapeLike,
+    measure: MeasureLike = "area",
+    *,
+    normalize: bool = True,
+    hks_time: float = DEFAULT_HKS_TIME,
+    solver: str = "auto",
+    cache: bool = True,
+    progress: bool | None = None,
+) -> np.ndarray:
+    """A measure specification as a positive per-vertex array.
+
+    Parameters
+    ----------
+    shape : Shape-like
+    measure : {"area", "barycentric", "hks"} or (n_vertices,) array_like
+        See :func:`mapwidget.measures.resolve_measure`.
+    normalize : bool
+        Scale the measure to total mass 1 (default).
+    hks_time : float
+        Diffusion time of ``"hks"``, for the shape scaled to unit area.
+    solver, cache, progress
+        For the area basis that ``"hks"`` is made from, as in :func:`laplace_basis`.
+
+    Returns
+    -------
+    (n_vertices,) ndarray of float64
+    """
+    shape = as_shape(shape)
+    # the HKS measure is made from the shape's own area basis, solved first
+    signature = (
+        hks(shape, hks_time, solver=solver, cache=cache, progress=progress) if _is_name(measure, "hks") else None
+    )
+    return resolve_measure(shape, measure, normalize=normalize, hks=signature)
+
+
+def hks(
+    shape: ShapeLike,
+    time: float = DEFAULT_HKS_TIME,
+    *,
+    k: int = HKS_K,
+    solver: str = "auto",
+    cache: bool = True,
+    progress: bool | None = None,
+) -> np.ndarray:
+    """Heat kernel signature of a shape, from its normalised area basis.
+
+    Parameters
+    ----------
+    shape : Shape-like
+    time : float
+        Diffusion time for the shape scaled to unit area; see
+        :func:`mapwidget.measures.heat_kernel_signature`.
+    k : int
+        Eigenpairs in the sum (capped by the mesh size).
+    solver, cache, progress
+        As in :func:`laplace_basis`.
+
+    Returns
+    -------
+    (n_vertices,) ndarray
+    """
+    shape = as_shape(shape)
+    basis = laplace_basis(
+        shape, min(int(k), _max_pairs(shape, solver)), "area", solver=solver, cache=cache, progress=progress
+    )
+    return heat_kernel_signature(basis.eigenvalues, basis.eigenvectors, time)
+
+
+def _is_name(measure, name):
+    return isinstance(measure, str) and measure == name
+
+
+def _max_pairs(shape, solver):
+    n_solve = shape.solve_layout.vertices.shape[0]
+    return max_k(n_solve, resolve_solver(n_solve, HKS_K, solver))
+
+
+def _solve_basis(shape, k, mu, *, solver, cache, progress):
+    """The basis of ``W φ = λ diag(mu) φ`` for a resolved measure ``mu``."""
     layout = shape.solve_layout
     n_solve = layout.vertices.shape[0]
     limit = max_k(n_solve, resolve_solver(n_solve, k, solver))
@@ -140,15 +239,19 @@ def laplace_basis(shape, k, measure="area", normalize=True, solver="auto", cache
         hit = _cache.load_at_least(family, k)
         if hit is not None:
             _, arr = hit
-            return LaplaceBasis(arr["eigenvalues"][:k], np.ascontiguousarray(arr["eigenvectors"][:, :k]), arr["mass"], str(arr["solver"]), {"cached": True})
+            return LaplaceBasis(
+                arr["eigenvalues"][:k],
+                np.ascontiguousarray(arr["eigenvectors"][:, :k]),
+                arr["mass"],
+                str(arr["solver"]),
+                {"cached": True},
+            )
 
     label = shape.name or "shape"
     with progress_bar(2, f"eigenbasis {label} (k={k})", progress) as bar:
         if layout.identity:
             W, mu_solve = shape.stiffness, mu
         else:
-            from .geometry import stiffness
-
             W = stiffness(layout.vertices, layout.faces)
             used = ~layout.unreferenced
             mu_solve = np.bincount(layout.rep[used], weights=mu[used], minlength=n_solve)
@@ -158,7 +261,11 @@ def laplace_basis(shape, k, measure="area", normalize=True, solver="auto", cache
             # invertible and sends their modes to the top of the spectrum
             mu_solve = mu_solve.copy()
             mu_solve[zero] = UNREFERENCED_MASS * mu_solve[~zero].mean()
-            warnings.warn(f"{shape!r}: {int(zero.sum())} vertices have zero area (only degenerate faces); they get a negligible mass", MeshWarning, stacklevel=2)
+            warnings.warn(
+                f"{shape!r}: {int(zero.sum())} vertices have zero area (only degenerate faces); they get a negligible mass",
+                MeshWarning,
+                stacklevel=3,
+            )
         bar.update(1)
         vals, vecs, used_solver = solve_eigenproblem(W, mu_solve, k, solver=solver, progress=bar)
         bar.update(1)
@@ -168,7 +275,9 @@ def laplace_basis(shape, k, measure="area", normalize=True, solver="auto", cache
         mu = mu_solve
     basis = LaplaceBasis(vals, np.ascontiguousarray(vecs), mu, used_solver, {"cached": False})
     if cache:
-        _cache.store(key, {"eigenvalues": vals, "eigenvectors": basis.eigenvectors, "mass": mu, "solver": np.array(used_solver)})
+        _cache.store(
+            key, {"eigenvalues": vals, "eigenvectors": basis.eigenvectors, "mass": mu, "solver": np.array(used_solver)}
+        )
     return basis
 
 
@@ -186,8 +295,12 @@ def _expand(shape, layout, vecs, mu_solve):
         mu[layout.unreferenced] = UNREFERENCED_MASS * mu[~layout.unreferenced].mean()
     parts = []
     if n_unref:
-        parts.append(f"{n_unref} vertices belong to no face: they take the values of their nearest vertex and a negligible mass")
+        parts.append(
+            f"{n_unref} vertices belong to no face: they take the values of their nearest vertex and a negligible mass"
+        )
     if layout.n_duplicates:
-        parts.append(f"{layout.n_duplicates} duplicated vertices (same position) were glued, so seams do not act as boundaries")
-    warnings.warn(f"{shape!r}: " + "; ".join(parts), MeshWarning, stacklevel=3)
+        parts.append(
+            f"{layout.n_duplicates} duplicated vertices (same position) were glued, so seams do not act as boundaries"
+        )
+    warnings.warn(f"{shape!r}: " + "; ".join(parts), MeshWarning, stacklevel=4)
     return vecs, mu

@@ -37,4 +37,8 @@ def pytest_collection_modifyitems(config, items):
         if path not in seen:
             seen[path] = needs_data(path)
         if seen[path]:
-            item.add_marker(pytest.mark.skip(reason=f"{path.name} needs $MAPWIDGET_DATA for its checked outputs; its demo fallback runs in tests/test_notebooks.py"))
+            item.add_marker(
+                pytest.mark.skip(
+                    reason=f"{path.name} needs $MAPWIDGET_DATA for its checked outputs; its demo fallback runs in tests/test_notebooks.py"
+                )
+            )

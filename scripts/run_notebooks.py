@@ -47,7 +47,12 @@ def clean(nb):
             # how prints split into stream messages depends on timing: merge neighbours
             merged = []
             for o in outputs:
-                if merged and o.get("output_type") == "stream" and merged[-1].get("output_type") == "stream" and merged[-1]["name"] == o["name"]:
+                if (
+                    merged
+                    and o.get("output_type") == "stream"
+                    and merged[-1].get("output_type") == "stream"
+                    and merged[-1]["name"] == o["name"]
+                ):
                     merged[-1]["text"] += o["text"]
                 else:
                     merged.append(o)
@@ -57,7 +62,14 @@ def clean(nb):
 def run(path, timeout=900, allow_errors=False):
     path = Path(path)
     nb = nbformat.read(path, as_version=4)
-    client = NotebookClient(nb, timeout=timeout, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}, store_widget_state=False, allow_errors=allow_errors)
+    client = NotebookClient(
+        nb,
+        timeout=timeout,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(path.parent)}},
+        store_widget_state=False,
+        allow_errors=allow_errors,
+    )
     start = time.perf_counter()
     client.execute()
     clean(nb)

@@ -1,5 +1,9 @@
 #!/usr/bin/env bash
 # Install what the tests need, then run them (README's second command; .ci/run runs it too).
+#
+#   bash scripts/test.sh            everything: the suite with BLAS on 2 threads, then the
+#                                   notebooks' checked cells again on 1 thread
+#   bash scripts/test.sh ARGS...    one pytest run with ARGS (e.g. tests/test_io.py -x)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # The browser tests drive Debian's Chromium (Playwright's own download is not used).
@@ -9,4 +13,13 @@ if [ ! -x /usr/bin/chromium ]; then
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium >/dev/null
 fi
 python -m pip install -q -e ".[test]"
-python -m pytest "$@"
+threads() { OPENBLAS_NUM_THREADS=$1 OMP_NUM_THREADS=$1 MKL_NUM_THREADS=$1 "${@:2}"; }
+if [ "$#" -gt 0 ]; then
+    python -m pytest "$@"
+    exit
+fi
+# A checked output that depends on the BLAS thread count must fail here, not on
+# someone else's machine: the notebooks run under both settings, each with a
+# fresh basis cache (so the eigenproblems are solved under each).
+threads 2 python -m pytest
+threads 1 python -m pytest notebooks

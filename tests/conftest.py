@@ -24,7 +24,9 @@ def data():
     """The shared real-data folder; skips with a message when it is not configured."""
     d = data_dir()
     if d is None:
-        pytest.skip("MAPWIDGET_DATA is not set: real-mesh tests need the shared data folder (export MAPWIDGET_DATA=../shared/data)")
+        pytest.skip(
+            "MAPWIDGET_DATA is not set: real-mesh tests need the shared data folder (export MAPWIDGET_DATA=../shared/data)"
+        )
     if not d.is_dir():
         pytest.skip(f"MAPWIDGET_DATA={d} is not a folder")
     return d

@@ -43,5 +43,7 @@ def fresh_venv(path, drop=()):
     run_checked([sys.executable, "-m", "venv", path])
     bindir = Path(path) / "bin"
     env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONPATH", *drop)}
-    env.update(PATH=f"{bindir}{os.pathsep}{env.get('PATH', '')}", PIP_DISABLE_PIP_VERSION_CHECK="1", MAPWIDGET_PROGRESS="off")
+    env.update(
+        PATH=f"{bindir}{os.pathsep}{env.get('PATH', '')}", PIP_DISABLE_PIP_VERSION_CHECK="1", MAPWIDGET_PROGRESS="off"
+    )
     return bindir / "python", env

@@ -219,12 +219,50 @@ def test_laplace_and_singular_reconstructions_agree_at_full_rank():
 def test_reconstruction_error_for_two_bases_matches_direct_errors():
     d = datasets.demo_pair(subdivisions=3)
     t = np.arange(d.source.n_vertices)
-    ranks, err = mw.reconstruction_error(d.source, d.target, t, k=20, ranks=[2, 20], basis=("singular", "laplace"), n_samples=None)
+    ranks, err = mw.reconstruction_error(
+        d.source, d.target, t, k=20, ranks=[2, 20], basis=("singular", "laplace"), n_samples=None
+    )
     assert err.shape == (2, 2)
-    a = mw.analyze_map(d.source, d.target, t, k=20, k_source=20)
+    # the default source basis is analyze_map's, not the square k x k one
+    a = mw.analyze_map(d.source, d.target, t, k=20)
+    assert a.k_source == 200
     direct, _ = mw.geodesic_error(d.target, a.reconstruct_map(2, basis="laplace"), t)
     assert err[1, 0] == pytest.approx(direct.mean())
     assert err[0, 1] == pytest.approx(err[1, 1])
+    square = mw.analyze_map(d.source, d.target, t, k=20, k_source=20)
+    other, _ = mw.geodesic_error(d.target, square.reconstruct_map(2, basis="laplace"), t)
+    assert other.mean() != pytest.approx(direct.mean())
+    _, err_square = mw.reconstruction_error(
+        d.source, d.target, t, k=20, k_source=20, ranks=[2], basis="laplace", n_samples=None
+    )
+    assert err_square[0] == pytest.approx(other.mean())
+
+
+def test_reconstruction_at_sampled_vertices_equals_the_full_map():
+    d = datasets.demo_pair(subdivisions=3)
+    a = mw.analyze_map(d.source, d.target, d.map, k=20)
+    some = np.array([5, 0, 77, 300, 5])
+    for basis in ("singular", "laplace"):
+        for r in (1, 3, 20):
+            np.testing.assert_array_equal(a.reconstruct_map(r, basis, vertices=some), a.reconstruct_map(r, basis)[some])
+    with pytest.raises(ValueError, match="source vertex indices"):
+        a.reconstruct_map(3, vertices=[d.source.n_vertices])
+    # sampling in reconstruction_error gives the mean over the sample of the full map's errors
+    ranks, err = mw.reconstruction_error(
+        d.source, d.target, d.map, k=20, ranks=[4], basis="laplace", n_samples=100, seed=3
+    )
+    full = a.reconstruct_map(4, basis="laplace")
+    errors, idx = mw.geodesic_error(d.target, full, d.map, n_samples=100, seed=3)
+    assert idx.size == 100
+    assert err[0] == pytest.approx(errors.mean())
+
+
+def test_laplace_rebuild_at_rank_one_is_a_tie_broken_to_the_lowest_index():
+    # r = 1 is the constant function: every target vertex is equally near, and
+    # the lowest index wins whatever the round-off (and so the BLAS threads)
+    d = datasets.demo_pair(subdivisions=3)
+    a = mw.analyze_map(d.source, d.target, d.map, k=20)
+    np.testing.assert_array_equal(a.reconstruct_map(1, basis="laplace"), 0)
 
 
 def test_indicators_at_any_position_match_stretch_and_shrink(north_pole):

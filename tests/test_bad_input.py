@@ -7,6 +7,7 @@ import pytest
 
 import mapwidget as mw
 from mapwidget import datasets
+
 from helpers import grid
 
 
@@ -56,9 +57,73 @@ def test_map_integral_floats_accepted():
 
 def test_map_hitting_few_targets_warns_about_shrink_end(pair):
     s, t = pair
-    with pytest.warns(mw.MapWarning, match="shrink end"):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         a = mw.analyze_map(s, t, np.zeros(s.n_vertices, int), k=5)
+    # one problem, one warning: the map is validated once
+    assert [str(w.message) for w in caught if issubclass(w.category, mw.MapWarning)] == [
+        "map reaches only 1 of the 162 target vertices (0.6%); the shrink end of the spectrum will show the uncovered part of the target"
+    ]
     assert a.singular_values[-1] < 1e-6  # a non-surjective map: a singular value near 0
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        mw.analyze_collection([s, s], t, [np.zeros(s.n_vertices, int), np.arange(s.n_vertices)], k=5)
+    assert len([w for w in caught if issubclass(w.category, mw.MapWarning)]) == 1
+
+
+def test_zero_based_map_read_as_one_based_is_flagged(tmp_path):
+    n = 50
+    t = np.arange(n)
+    t[0] = 1  # 0-based, never uses vertex 0: the range check alone cannot tell
+    mw.save_map(tmp_path / "m.txt", t)
+    with pytest.warns(
+        mw.MapWarning,
+        match=r"index 50 \(the last target vertex\) never occurs while 1..49 all do: the file looks 0-based; use base=0",
+    ):
+        mw.load_map(tmp_path / "m.txt", base=1, n_target=n)
+    # a genuine 1-based map that uses vertex n raises nothing
+    mw.save_map(tmp_path / "ok.txt", np.arange(n), base=1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        np.testing.assert_array_equal(mw.load_map(tmp_path / "ok.txt", base=1, n_target=n), np.arange(n))
+        # nor does a 1-based map that misses vertex n but also others (a non-surjective map)
+        partial = np.arange(n) + 1
+        partial[[3, n - 1]] = 1
+        mw.save_map(tmp_path / "partial.txt", partial)
+        mw.load_map(tmp_path / "partial.txt", base=1, n_target=n)
+
+
+def test_duplicate_vts_rows_are_reported_and_resolved_by_the_first(tmp_path):
+    (tmp_path / "a.vts").write_text("1\n3\n3\n5\n3\n1\n")
+    (tmp_path / "b.vts").write_text("2\n4\n4\n7\n6\n9\n")
+    with pytest.warns(
+        mw.MapWarning,
+        match=r"names 3 vertices more than once \(6 rows, 3 distinct vertices\); the first row of each was kept, and 2 of the 3 later rows named another target vertex",
+    ):
+        t, mask = mw.map_from_vts(tmp_path / "a.vts", tmp_path / "b.vts", 6)
+    np.testing.assert_array_equal(t, [1, -1, 3, -1, 6, -1])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no duplicates, no warning
+        mw.map_from_vts([1, 2], [2, 1], 3)
+
+
+def test_stl_corners_are_merged_with_one_warning(tmp_path):
+    shape, _ = datasets.creature(3)
+    shape.to_trimesh().export(tmp_path / "c.stl")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        stl = mw.load_shape(tmp_path / "c.stl")
+    assert [w.category for w in caught] == [mw.MeshWarning]
+    assert f"{3 * shape.n_faces} corners at {shape.n_vertices} distinct positions" in str(caught[0].message)
+    assert "give maps with OFF, OBJ or PLY" in str(caught[0].message)
+    assert stl.n_vertices == shape.n_vertices and stl.n_components == 1
+    # the same surface: the STL's vertices are the creature's, in another order
+    from mapwidget.nearest import nearest_neighbors
+
+    order = nearest_neighbors(shape.vertices, stl.vertices)
+    np.testing.assert_allclose(stl.vertices, shape.vertices[order], atol=1e-6)
+    a = mw.analyze_map(stl, shape, order, k=10)
+    np.testing.assert_allclose(a.singular_values, 1.0, atol=1e-4)
 
 
 def test_analyze_map_rejects_bad_map_before_any_solve(pair):
@@ -265,7 +330,9 @@ def test_broken_obj_and_ply(tmp_path):
 def test_map_file_with_header_names_line(tmp_path):
     p = tmp_path / "map.txt"
     p.write_text("target_index\n0\n1\n")
-    with pytest.raises(ValueError, match=r"map.txt, line 1: 'target_index' is not a vertex index \(a header line\? remove it\)"):
+    with pytest.raises(
+        ValueError, match=r"map.txt, line 1: 'target_index' is not a vertex index \(a header line\? remove it\)"
+    ):
         mw.load_map(p)
     p.write_text("0\n1\n2.5\n")
     with pytest.raises(ValueError, match="line 3: '2.5' is not a whole number"):

@@ -27,5 +27,7 @@ def test_binder_environment_runs_the_quickstart(tmp_path):
     # the package was installed into the venv, not taken from this checkout
     where = run_checked([python, "-c", "import mapwidget, sys; print(mapwidget.__file__)"], cwd=tmp_path, env=env)
     assert where.strip().startswith(str(venv)), where
-    report = run_checked([python, "-c", RUN_QUICKSTART, ROOT / "notebooks" / "01-quickstart.ipynb"], cwd=tmp_path, env=env)
+    report = run_checked(
+        [python, "-c", RUN_QUICKSTART, ROOT / "notebooks" / "01-quickstart.ipynb"], cwd=tmp_path, env=env
+    )
     assert "errors=0 widgets=1 images=1" in report, report

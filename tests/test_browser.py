@@ -54,12 +54,26 @@ def server(request, tmp_path_factory):
     empty.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     nbformat.write(empty, root / "baseline.ipynb")
     port = _free_port()
-    env = dict(os.environ, MAPWIDGET_PROGRESS="off", JUPYTER_CONFIG_DIR=str(root / ".config"), JUPYTER_RUNTIME_DIR=str(root / ".runtime"))
+    env = dict(
+        os.environ,
+        MAPWIDGET_PROGRESS="off",
+        JUPYTER_CONFIG_DIR=str(root / ".config"),
+        JUPYTER_RUNTIME_DIR=str(root / ".runtime"),
+    )
     module = "jupyterlab" if request.param == "lab" else "notebook"
     cmd = [
-        sys.executable, "-m", module, "--no-browser", f"--port={port}", "--ServerApp.ip=127.0.0.1",
-        "--IdentityProvider.token=", "--ServerApp.password=", f"--ServerApp.root_dir={root}",
-        "--expose-app-in-browser", "--ServerApp.disable_check_xsrf=True", "--allow-root",
+        sys.executable,
+        "-m",
+        module,
+        "--no-browser",
+        f"--port={port}",
+        "--ServerApp.ip=127.0.0.1",
+        "--IdentityProvider.token=",
+        "--ServerApp.password=",
+        f"--ServerApp.root_dir={root}",
+        "--expose-app-in-browser",
+        "--ServerApp.disable_check_xsrf=True",
+        "--allow-root",
     ]
     log = open(root / "server.log", "w")
     proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
@@ -78,28 +92,39 @@ def server(request, tmp_path_factory):
         pytest.fail(f"jupyter {module} did not start: {(root / 'server.log').read_text()[-2000:]}")
     if proc.poll() is not None:
         pytest.fail(f"jupyter {module} exited: {(root / 'server.log').read_text()[-2000:]}")
-    collection = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
-        "import numpy as np\n"
-        "import mapwidget as mw\n"
-        "from mapwidget import datasets\n"
-        "target, _ = datasets.creature(3)\n"
-        "sources = [datasets.demo_pair(subdivisions=3, inflate=f).target for f in (1.3, 1.8)]\n"
-        "mw.CollectionInspector(sources, target, [np.arange(target.n_vertices)] * 2, k=20, k_source=100)"
-    )])
+    collection = nbformat.v4.new_notebook(
+        cells=[
+            nbformat.v4.new_code_cell(
+                "import numpy as np\n"
+                "import mapwidget as mw\n"
+                "from mapwidget import datasets\n"
+                "target, _ = datasets.creature(3)\n"
+                "sources = [datasets.demo_pair(subdivisions=3, inflate=f).target for f in (1.3, 1.8)]\n"
+                "mw.CollectionInspector(sources, target, [np.arange(target.n_vertices)] * 2, k=20, k_source=100)"
+            )
+        ]
+    )
     collection.metadata["kernelspec"] = empty.metadata["kernelspec"]
     nbformat.write(collection, root / "collection.ipynb")
     data = os.environ.get("MAPWIDGET_DATA")
     if data and Path(data).is_dir():
-        real = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
-            "import mapwidget as mw\n"
-            f"d = {str(Path(data).resolve() / 'tiny')!r}\n"
-            "mw.MapInspector.from_files(d + '/tiny_lion_ref.off', d + '/tiny_cat_ref.off', d + '/tiny_lion2cat.txt', k=20, k_max=30)"
-        )])
+        real = nbformat.v4.new_notebook(
+            cells=[
+                nbformat.v4.new_code_cell(
+                    "import mapwidget as mw\n"
+                    f"d = {str(Path(data).resolve() / 'tiny')!r}\n"
+                    "mw.MapInspector.from_files(d + '/tiny_lion_ref.off', d + '/tiny_cat_ref.off', d + '/tiny_lion2cat.txt', k=20, k_max=30)"
+                )
+            ]
+        )
         real.metadata["kernelspec"] = empty.metadata["kernelspec"]
         nbformat.write(real, root / "real_pair.ipynb")
     if request.param == "lab":
         # separate workspaces, so that neither page restores the other's tabs
-        url, baseline_url = f"{base}/lab/workspaces/quickstart/tree/quickstart.ipynb", f"{base}/lab/workspaces/baseline/tree/baseline.ipynb"
+        url, baseline_url = (
+            f"{base}/lab/workspaces/quickstart/tree/quickstart.ipynb",
+            f"{base}/lab/workspaces/baseline/tree/baseline.ipynb",
+        )
     else:
         url, baseline_url = f"{base}/notebooks/quickstart.ipynb", f"{base}/notebooks/baseline.ipynb"
     yield request.param, url, baseline_url
@@ -115,7 +140,16 @@ def _launch(p):
     return p.chromium.launch(
         executable_path=CHROMIUM,
         headless=True,
-        args=["--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"],
+        args=[
+            "--no-sandbox",
+            "--use-gl=angle",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+        ],
     )
 
 
@@ -229,7 +263,13 @@ def test_no_widget_errors(page):
     serious = _serious(seen, baseline)
     assert not serious, serious
     with open(page[3] / "console-errors.txt", "w") as fh:
-        fh.write("front end's own (also on a widget-free notebook):\n" + "\n".join(sorted(baseline)) + "\nquickstart:\n" + "\n".join(seen) + "\n")
+        fh.write(
+            "front end's own (also on a widget-free notebook):\n"
+            + "\n".join(sorted(baseline))
+            + "\nquickstart:\n"
+            + "\n".join(seen)
+            + "\n"
+        )
 
 
 def test_canvases_are_present_sized_and_not_blank(page):
@@ -248,7 +288,9 @@ def test_canvases_are_present_sized_and_not_blank(page):
 
 def test_singular_value_plot_is_shown(page):
     _, pg, _, _, _ = page
-    sizes = pg.evaluate("() => Array.from(document.querySelectorAll('.jupyter-widgets img')).map(i => [i.naturalWidth, i.naturalHeight])")
+    sizes = pg.evaluate(
+        "() => Array.from(document.querySelectorAll('.jupyter-widgets img')).map(i => [i.naturalWidth, i.naturalHeight])"
+    )
     assert any(w >= 300 and h >= 200 for w, h in sizes), sizes
 
 

@@ -18,7 +18,10 @@ def test_collection_on_a_dask_cluster_matches_one_process(tmp_path, monkeypatch)
     sources = [datasets.demo_pair(subdivisions=3, inflate=f).target for f in (1.2, 1.5, 1.8)]
     maps = [np.arange(target.n_vertices)] * 3
     local = mw.analyze_collection(sources, target, maps, k=20, k_source=80, n_jobs=1)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+    with (
+        distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         with joblib.parallel_config(backend="dask"):
             remote = mw.analyze_collection(sources, target, maps, k=20, k_source=80, n_jobs=-1)
         # tasks ran on the cluster's workers (their logs of finished tasks are not empty)

@@ -4,6 +4,7 @@ import scipy.sparse.linalg as sla
 
 import mapwidget as mw
 from mapwidget import datasets, geometry
+
 from helpers import grid
 
 
@@ -29,7 +30,9 @@ def test_dirichlet_energy_of_linear_function_on_flat_mesh_with_boundary():
     # and a linear function is harmonic in the interior
     shape = mw.Shape(v, f)
     boundary = np.zeros(len(v), bool)
-    e, counts = np.unique(np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), 1), axis=0, return_counts=True)
+    e, counts = np.unique(
+        np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), 1), axis=0, return_counts=True
+    )
     boundary[e[counts == 1].ravel()] = True
     assert np.abs((W @ x)[~boundary]).max() < 1e-12
     assert shape.n_components == 1

@@ -54,10 +54,18 @@ def test_selection_change_sends_only_colour_buffers(demo, monkeypatch):
     d, ins = demo
     sent = Sent(monkeypatch)
     ins.index.value = 2
-    geometry_widgets = {id(a) for v in (ins.source_view, ins.target_view) for name, a in v.mesh.geometry.attributes.items() if name != "color"}
+    geometry_widgets = {
+        id(a)
+        for v in (ins.source_view, ins.target_view)
+        for name, a in v.mesh.geometry.attributes.items()
+        if name != "color"
+    }
     assert not (sent.widgets() & geometry_widgets)
     colour_bytes = sum(
-        len(memoryview(b).cast("B")) for w, _, bufs in sent.messages for b in bufs if w in (ins.source_view.colors, ins.target_view.colors)
+        len(memoryview(b).cast("B"))
+        for w, _, bufs in sent.messages
+        for b in bufs
+        if w in (ins.source_view.colors, ins.target_view.colors)
     )
     n = d.source.n_vertices + d.target.n_vertices
     assert colour_bytes == 3 * n  # normalised uint8 RGB
@@ -175,7 +183,9 @@ def test_collection_inspector_shows_the_most_distorting_map():
     shape, _ = datasets.creature(2)
     n = shape.n_vertices
     ident = np.arange(n)
-    bad, _ = datasets.collapse_patch(shape, ident, int(np.argmax(shape.vertices[:, 0])), 0.4, int(np.argmin(shape.vertices[:, 0])))
+    bad, _ = datasets.collapse_patch(
+        shape, ident, int(np.argmax(shape.vertices[:, 0])), 0.4, int(np.argmin(shape.vertices[:, 0]))
+    )
     ins = mw.CollectionInspector([shape, shape, shape], shape, [ident, bad, ident], k=10, k_source=60)
     assert ins.selected_map == 1 == ins.collection.most_distorting(0)
     view = ins.source_view(1)

@@ -52,7 +52,8 @@ def test_load_map_text_bases_columns_npy(tmp_path):
     (tmp_path / "b.txt").write_text("\n".join(str(x + 1) for x in t))
     np.testing.assert_array_equal(mw.load_map(tmp_path / "b.txt", base=1), t)
     (tmp_path / "c.txt").write_text("\n".join(f"{x} {9 - x}" for x in t))
-    np.testing.assert_array_equal(mw.load_map(tmp_path / "c.txt"), t)
+    with pytest.warns(mw.MapWarning, match="2 columns; the first was used"):
+        np.testing.assert_array_equal(mw.load_map(tmp_path / "c.txt"), t)
     np.testing.assert_array_equal(mw.load_map(tmp_path / "c.txt", column=1), 9 - t)
     np.save(tmp_path / "d.npy", t.astype(float))
     np.testing.assert_array_equal(mw.load_map(tmp_path / "d.npy"), t)

@@ -1,5 +1,5 @@
 """The engine's declared lower bounds are real: pyproject's minimum versions of
-numpy, scipy, trimesh, tqdm and joblib install together in a fresh virtual
+numpy, scipy, trimesh, tqdm, joblib and threadpoolctl install together in a fresh virtual
 environment, and the engine tests pass there."""
 
 from pathlib import Path
@@ -12,7 +12,15 @@ except ModuleNotFoundError:  # Python 3.10
 from helpers import fresh_venv, run_checked
 
 ROOT = Path(__file__).resolve().parent.parent
-ENGINE_TESTS = ["test_geometry.py", "test_spectrum.py", "test_solvers.py", "test_analysis.py", "test_metrics.py", "test_io.py", "test_bad_input.py"]
+ENGINE_TESTS = [
+    "test_geometry.py",
+    "test_spectrum.py",
+    "test_solvers.py",
+    "test_analysis.py",
+    "test_metrics.py",
+    "test_io.py",
+    "test_bad_input.py",
+]
 
 
 def lowest_versions():
@@ -31,7 +39,27 @@ def test_engine_passes_its_tests_with_the_lowest_dependencies(tmp_path):
     run_checked([py, "-m", "pip", "install", "-q", *pins, "pytest"], env=env)
     # the package itself must accept them (no upgrade happens: --no-deps would hide a conflict)
     run_checked([py, "-m", "pip", "install", "-q", str(ROOT)], env=env)
-    versions = run_checked([py, "-c", "import numpy, scipy, trimesh; print(numpy.__version__, scipy.__version__, trimesh.__version__)"], env=env, cwd=tmp_path).split()
+    versions = run_checked(
+        [py, "-c", "import numpy, scipy, trimesh; print(numpy.__version__, scipy.__version__, trimesh.__version__)"],
+        env=env,
+        cwd=tmp_path,
+    ).split()
     assert [v.split(".")[:2] for v in versions] == [p.split("==")[1].rstrip(".*").split(".")[:2] for p in pins[:3]]
-    out = run_checked([py, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-o", "addopts=", "-W", "error::RuntimeWarning", *[str(ROOT / "tests" / t) for t in ENGINE_TESTS]], env=env, cwd=tmp_path)
+    out = run_checked(
+        [
+            py,
+            "-m",
+            "pytest",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "-o",
+            "addopts=",
+            "-W",
+            "error::RuntimeWarning",
+            *[str(ROOT / "tests" / t) for t in ENGINE_TESTS],
+        ],
+        env=env,
+        cwd=tmp_path,
+    )
     assert " passed" in out and "failed" not in out, out[-2000:]

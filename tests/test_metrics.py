@@ -4,6 +4,7 @@ import pytest
 import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.metrics import detection_auc, geodesic_distances
+
 from helpers import grid
 
 

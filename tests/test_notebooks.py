@@ -47,9 +47,18 @@ def test_committed_notebook_is_executed_and_normalised(path):
 
     nb = json.loads(path.read_text())
     code = [c for c in nb["cells"] if c["cell_type"] == "code"]
-    assert [c["execution_count"] for c in code] == list(range(1, len(code) + 1)), "re-run it with scripts/run_notebooks.py"
+    assert [c["execution_count"] for c in code] == list(range(1, len(code) + 1)), (
+        "re-run it with scripts/run_notebooks.py"
+    )
     assert "widgets" not in nb["metadata"]
     assert not any(o.get("output_type") == "error" for c in code for o in c["outputs"])
-    ids = [o["data"]["application/vnd.jupyter.widget-view+json"]["model_id"] for c in code for o in c["outputs"] if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
+    ids = [
+        o["data"]["application/vnd.jupyter.widget-view+json"]["model_id"]
+        for c in code
+        for o in c["outputs"]
+        if "application/vnd.jupyter.widget-view+json" in o.get("data", {})
+    ]
     assert ids == [uuid.uuid5(uuid.NAMESPACE_URL, f"mapwidget/{path.stem}/{i}").hex for i in range(len(ids))]
-    assert any("image/png" in o.get("data", {}) for c in code for o in c["outputs"]), "each tutorial holds a static figure"
+    assert any("image/png" in o.get("data", {}) for c in code for o in c["outputs"]), (
+        "each tutorial holds a static figure"
+    )

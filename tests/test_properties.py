@@ -6,6 +6,7 @@ from hypothesis import strategies as st
 
 import mapwidget as mw
 from mapwidget import datasets
+
 from helpers import grid
 
 SETTINGS = settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)

@@ -51,3 +51,18 @@ def test_tiny_lion_to_cat_map_loads_and_analyses(data):
     a = mw.analyze_map(lion, cat, t, k=20)
     assert np.all(np.isfinite(a.singular_values))
     assert a.singular_values[0] > 1.0 > a.singular_values[-1]
+
+
+def test_the_sumner_cat_as_stl_is_the_same_surface(data, tmp_path):
+    # STL has no shared vertices: read corner by corner it was 43,230 vertices and s_min 0.0003
+    cat = mw.load_shape(data / "sumner" / "cat-00.off")
+    cat.to_trimesh().export(tmp_path / "cat.stl")
+    with pytest.warns(mw.MeshWarning, match=r"43230 corners at 7207 distinct positions"):
+        stl = mw.load_shape(tmp_path / "cat.stl")
+    assert stl.n_vertices == cat.n_vertices == 7207 and stl.n_components == cat.n_components
+    from mapwidget.nearest import nearest_neighbors
+
+    same_point = nearest_neighbors(cat.vertices, stl.vertices)
+    np.testing.assert_allclose(stl.vertices, cat.vertices[same_point], atol=1e-5)
+    s = mw.analyze_map(stl, cat, same_point, k=30).singular_values
+    np.testing.assert_allclose(s, 1.0, atol=1e-3)

@@ -5,10 +5,13 @@ everything else is here, at a modest scale (k=20, k_source=100) so that the
 sweep stays quick. Skipped with a message without MAPWIDGET_DATA.
 """
 
+import warnings
+
 import numpy as np
 import pytest
 
 import mapwidget as mw
+
 from helpers import data_dir
 
 
@@ -20,7 +23,9 @@ def _pairs():
     out.append(("tiny/lion->cat", "tiny/tiny_lion_ref.off", "tiny/tiny_cat_ref.off", "tiny/tiny_lion2cat.txt"))
     for animal in ("cat", "lion"):
         for i in range(1, 10):
-            out.append((f"sumner/{animal}-0{i}", f"sumner/poses/{animal}-0{i}.off", f"sumner/{animal}-00.off", "identity"))
+            out.append(
+                (f"sumner/{animal}-0{i}", f"sumner/poses/{animal}-0{i}.off", f"sumner/{animal}-00.off", "identity")
+            )
     out.append(("sumner/lion->cat", "sumner/lion-00.off", "sumner/cat-00.off", "sumner/lion2cat"))
     out.append(("sumner/horse", "sumner/horse-01.obj", "sumner/horse_ref.obj", "identity"))
     out.append(("faust", "faust/tr_reg_000.off", "faust/tr_reg_001.off", "identity"))
@@ -30,7 +35,14 @@ def _pairs():
             out.append((f"tosca5k/{parts[0]}->{parts[1]}", f"tosca5k/{parts[0]}.off", f"tosca5k/{parts[1]}.off", "vts"))
     for p in sorted((d / "camel_gallop" / "maps").iterdir()):
         a, b = p.name.split("_to_")
-        out.append((f"camel {p.name}", f"camel_gallop/camel-gallop-{int(a):02d}.off", f"camel_gallop/camel-gallop-{int(b):02d}.off", f"camel_gallop/maps/{p.name}"))
+        out.append(
+            (
+                f"camel {p.name}",
+                f"camel_gallop/camel-gallop-{int(a):02d}.off",
+                f"camel_gallop/camel-gallop-{int(b):02d}.off",
+                f"camel_gallop/maps/{p.name}",
+            )
+        )
     return out
 
 
@@ -48,7 +60,16 @@ def test_every_pair_is_listed(data):
     assert len(pairs) >= 50, len(pairs)
 
 
-@pytest.mark.parametrize("name, src, tgt, how", _pairs() or [pytest.param("none", "", "", "", marks=pytest.mark.skip(reason="MAPWIDGET_DATA is not set: real-mesh sweep skipped"))], ids=lambda x: x if isinstance(x, str) and "/" in x or " " in x else None)
+@pytest.mark.parametrize(
+    "name, src, tgt, how",
+    _pairs()
+    or [
+        pytest.param(
+            "none", "", "", "", marks=pytest.mark.skip(reason="MAPWIDGET_DATA is not set: real-mesh sweep skipped")
+        )
+    ],
+    ids=lambda x: x if isinstance(x, str) and "/" in x or " " in x else None,
+)
 def test_real_pair(data, name, src, tgt, how):
     source, target = _load(data, src), _load(data, tgt)
     if how == "identity":
@@ -56,7 +77,14 @@ def test_real_pair(data, name, src, tgt, how):
         t = np.arange(source.n_vertices)
     elif how == "vts":
         a_name, b_name = name.split("/")[1].split("->")
-        t, mask = mw.map_from_vts(data / "tosca5k" / "corres" / f"{a_name}.vts", data / "tosca5k" / "corres" / f"{b_name}.vts", source.n_vertices, source=source)
+        vts_a, vts_b = (data / "tosca5k" / "corres" / f"{x}.vts" for x in (a_name, b_name))
+        repeated = np.unique(mw.load_vts(vts_a)).size < mw.load_vts(vts_a).size
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            t, mask = mw.map_from_vts(vts_a, vts_b, source.n_vertices, source=source)
+        # TOSCA's rows are points of the full meshes snapped to the 5k remeshes:
+        # where two snap to one source vertex, exactly one warning says so
+        assert [str(w.message).startswith("the source .vts names") for w in caught] == ([True] if repeated else [])
         assert mask.mean() > 0.5
     else:
         t = mw.load_map(data / how)

@@ -1,10 +1,13 @@
 """The slicing eigensolver agrees with ARPACK and never loses or repeats a pair."""
 
+import contextlib
+
 import numpy as np
 import pytest
 
 import mapwidget as mw
 from mapwidget import datasets, solvers
+
 from helpers import grid
 
 
@@ -59,8 +62,8 @@ def test_slicing_on_sphere_counts_each_shell_exactly():
     shape = datasets.icosphere(4)
     W, m = _problem(shape)
     vals, _ = solvers.slicing_eigenpairs(W, m, 100, band=10, n_jobs=1)
-    l = np.rint(0.5 * (-1 + np.sqrt(1 + 4 * vals / (4 * np.pi)))).astype(int)
-    counts = np.bincount(l)
+    degree = np.rint(0.5 * (-1 + np.sqrt(1 + 4 * vals / (4 * np.pi)))).astype(int)
+    counts = np.bincount(degree)
     np.testing.assert_array_equal(counts[:9], 2 * np.arange(9) + 1)  # shells 0..8 hold 81 pairs
     assert np.all(np.diff(vals) >= -1e-9)
 
@@ -102,3 +105,45 @@ def test_inertia_count_of_factorisation():
         sigma = 0.5 * (vals[j] + vals[j + 1])
         _, _, below = solvers._factor(W, m, sigma)
         assert below == int(np.sum(vals < sigma))
+
+
+def test_parallel_bands_run_with_the_cores_shared_out(monkeypatch):
+    # two workers at BLAS's default would each take every core; on 2 cores that
+    # made slicing 3-4 times slower
+    import joblib
+
+    asked = []
+
+    @contextlib.contextmanager
+    def record(threads):
+        asked.append(threads)
+        yield
+
+    monkeypatch.setattr(solvers, "limited_blas", record)
+    monkeypatch.setattr(
+        solvers, "_eigsh_band", lambda W, mass, k, sigma: (np.arange(3.0) + sigma, np.eye(W.shape[0], 3), sigma, None)
+    )
+    monkeypatch.setattr(solvers.os, "cpu_count", lambda: 2)
+    W, m = _problem(datasets.icosphere(2))
+    with joblib.parallel_config(backend="threading"):  # in-process, so the patches are seen
+        solvers._solve_bands(W, m, 3, [1.0, 2.0], 2, 1.0)
+    assert asked == [1, 1]  # 2 cores shared by 2 jobs
+    asked.clear()
+    solvers._solve_bands(W, m, 3, [1.0], 2, 1.0)  # one band, in this process: no limit
+    assert asked == [None]
+    assert solvers.blas_threads_per_job(3) == 1 and solvers.blas_threads_per_job(1) == 2
+
+
+def test_limited_blas_limits_and_restores():
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    def blas_threads():
+        return {i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"}
+
+    with threadpool_limits(2, user_api="blas"):
+        assert blas_threads() == {2}
+        with solvers.limited_blas(1):
+            assert blas_threads() == {1}
+        assert blas_threads() == {2}
+        with solvers.limited_blas(None):
+            assert blas_threads() == {2}

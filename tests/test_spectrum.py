@@ -1,10 +1,10 @@
-
 import numpy as np
 import pytest
 
 import mapwidget as mw
 from mapwidget import cache, datasets
-from mapwidget.spectrum import solve_eigenproblem
+from mapwidget.solvers import fix_signs, solve_eigenproblem
+
 from helpers import grid
 
 
@@ -20,13 +20,13 @@ def sphere_basis(sphere4):
 
 def test_unit_sphere_spectrum_is_l_l_plus_1(sphere_basis):
     vals = sphere_basis.eigenvalues
-    expected = np.concatenate([[l * (l + 1)] * (2 * l + 1) for l in range(5)])
+    expected = np.concatenate([[d * (d + 1)] * (2 * d + 1) for d in range(5)])
     assert abs(vals[0]) < 1e-8
     np.testing.assert_allclose(vals[1:], expected[1:], rtol=0.02)
     # multiplicity: the gap between shells is far larger than the spread inside one
-    for l in range(1, 5):
-        shell = vals[l * l : (l + 1) ** 2]
-        assert shell.max() - shell.min() < 0.02 * l * (l + 1)
+    for d in range(1, 5):
+        shell = vals[d * d : (d + 1) ** 2]
+        assert shell.max() - shell.min() < 0.02 * d * (d + 1)
 
 
 def test_eigenvectors_are_mass_orthonormal(sphere_basis):
@@ -51,9 +51,22 @@ def test_two_runs_are_identical():
     a = mw.laplace_basis(shape, 30, solver="eigsh", cache=False)
     b = mw.laplace_basis(shape, 30, solver="eigsh", cache=False)
     assert np.array_equal(a.eigenvectors, b.eigenvectors)
-    # signs: the largest-magnitude entry of every vector is positive
-    idx = np.argmax(np.abs(a.eigenvectors), axis=0)
+    # signs: of the entries tied (to 1e-6) for the largest magnitude, the first is positive
+    mag = np.abs(a.eigenvectors)
+    idx = np.argmax(mag >= (1 - 1e-6) * mag.max(axis=0), axis=0)
     assert np.all(a.eigenvectors[idx, np.arange(30)] > 0)
+
+
+def test_signs_do_not_follow_round_off_between_tied_entries():
+    # a symmetric mesh has eigenvectors with entries v and -v equal up to
+    # round-off; which is larger must not decide the sign
+    v = np.array([[0.1, 0.5, -0.5, 0.2], [0.3, -0.7, 0.7, 0.0]]).T
+    for eps in (1e-13, -1e-13):
+        w = v.copy()
+        w[2] *= 1 + eps
+        np.testing.assert_allclose(fix_signs(w)[1], [0.5, 0.7])
+    # a clear maximum decides as before
+    np.testing.assert_array_equal(fix_signs(np.array([[0.1], [-0.9], [0.5]]))[:, 0], [-0.1, 0.9, -0.5])
 
 
 def test_two_components_give_double_zero_eigenvalue():

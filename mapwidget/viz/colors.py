@@ -40,8 +40,14 @@ def to_rgb(values, vmin, vmax, cmap=DEFAULT_CMAP):
     return colormaps[cmap](np.clip(x, 0.0, 1.0))[:, :3].astype(np.float32)
 
 
-def xyz_colors(source_vertices, target_vertices, t):
+def xyz_colors(target_vertices, t):
     """Classic colour transfer (paper Fig. 2b): XYZ of N as RGB on N, pulled back to M.
+
+    Parameters
+    ----------
+    target_vertices : (n_target, 3) array_like
+    t : (n_source,) int array_like
+        The map M → N.
 
     Returns
     -------

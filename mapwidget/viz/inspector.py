@@ -1,8 +1,10 @@
 """MapInspector: both shapes side by side under one colour scale, with controls.
 
 Selection changes (index, stretch/shrink, k, colour map, global view) only
-recompute colours and send the two float32 colour buffers plus two small PNGs;
-the geometry is sent once. A measure change re-solves the bases (cached).
+recompute colours and send the two uint8 colour buffers (3 bytes per vertex)
+plus two small PNGs; the geometry is sent once. A measure change re-solves the
+bases (cached). Linked cameras follow each other by pose sync through Python
+when an interaction ends (a front-end jslink of the poses blanked a view).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import numpy as np
 from ..analysis import MapAnalysis, analyze_map
 from ..io import load_map, load_shape
 from .colors import DEFAULT_CMAP, shared_range, to_rgb, xyz_colors
-from .plot import SingularValuePlot, colorbar_png
+from .plot import SingularValuePlot, agg_figure, canvas_png, colorbar_png
 from .scene import ShapeView
 
 __all__ = ["MapInspector", "CollectionInspector"]
@@ -77,7 +79,19 @@ class MapInspector(_Widgets):
         The layout; displaying the inspector displays it.
     """
 
-    def __init__(self, source, target=None, t=None, k=30, k_max=None, measure="area", width=400, height=360, cmap=DEFAULT_CMAP, **analysis_kwargs):
+    def __init__(
+        self,
+        source,
+        target=None,
+        t=None,
+        k=30,
+        k_max=None,
+        measure="area",
+        width=400,
+        height=360,
+        cmap=DEFAULT_CMAP,
+        **analysis_kwargs,
+    ):
         import ipywidgets as w
 
         self._analysis_kwargs = analysis_kwargs
@@ -86,7 +100,9 @@ class MapInspector(_Widgets):
             k = source.k
         else:
             if target is None or t is None:
-                raise TypeError("MapInspector(source, target, t, ...) needs the target shape and the map, or a MapAnalysis")
+                raise TypeError(
+                    "MapInspector(source, target, t, ...) needs the target shape and the map, or a MapAnalysis"
+                )
             k_max = max(k, 60) if k_max is None else int(k_max)
             self._full = analyze_map(source, target, t, k=k_max, measure=measure, **analysis_kwargs)
         self._measure = measure
@@ -101,10 +117,18 @@ class MapInspector(_Widgets):
         self.index = w.IntSlider(value=1, min=1, max=self.analysis.k, description="indicator", continuous_update=False)
         self.prev_button = w.Button(description="◀", layout=w.Layout(width="36px"), tooltip="previous indicator")
         self.next_button = w.Button(description="▶", layout=w.Layout(width="36px"), tooltip="next indicator")
-        self.end = w.ToggleButtons(options=[("stretch (largest s)", "stretch"), ("shrink (smallest s)", "shrink")], value="stretch", description="end")
-        self.k_slider = w.IntSlider(value=self.analysis.k, min=2, max=kmax, description="scale k", continuous_update=False)
+        self.end = w.ToggleButtons(
+            options=[("stretch (largest s)", "stretch"), ("shrink (smallest s)", "shrink")],
+            value="stretch",
+            description="end",
+        )
+        self.k_slider = w.IntSlider(
+            value=self.analysis.k, min=2, max=kmax, description="scale k", continuous_update=False
+        )
         measures = ["area", "hks"] + ([] if isinstance(measure, str) else ["custom"])
-        self.measure_menu = w.Dropdown(options=measures, value=measure if isinstance(measure, str) else "custom", description="measure")
+        self.measure_menu = w.Dropdown(
+            options=measures, value=measure if isinstance(measure, str) else "custom", description="measure"
+        )
         self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
         self.global_view = w.Checkbox(value=False, description="global view (XYZ colour transfer)")
         self.link_cameras = w.Checkbox(value=True, description="link cameras")
@@ -131,17 +155,35 @@ class MapInspector(_Widgets):
         self.next_button.on_click(self._guard(lambda _: self._step(+1)))
         self.source_view.picker.observe(self._guard(self._on_pick), names="point")
 
-        titles = w.HBox([
-            w.HTML(f"<b>source M</b>: {html.escape(self._full.source.name or '')} — w∘T", layout=w.Layout(width=f"{width}px")),
-            w.HTML(f"<b>target N</b>: {html.escape(self._full.target.name or '')} — w", layout=w.Layout(width=f"{width}px")),
-        ])
+        titles = w.HBox(
+            [
+                w.HTML(
+                    f"<b>source M</b>: {html.escape(self._full.source.name or '')} — w∘T",
+                    layout=w.Layout(width=f"{width}px"),
+                ),
+                w.HTML(
+                    f"<b>target N</b>: {html.escape(self._full.target.name or '')} — w",
+                    layout=w.Layout(width=f"{width}px"),
+                ),
+            ]
+        )
         views = w.HBox([self.source_view.renderer, self.target_view.renderer])
-        controls = w.VBox([
-            w.HBox([self.prev_button, self.index, self.next_button]),
-            self.end, self.k_slider, self.measure_menu, self.cmap_menu, self.global_view, self.link_cameras,
-            self.readout,
-        ])
-        bar = w.HBox([self.colorbar_low, self.colorbar, self.colorbar_high, self.colorbar_label], layout=w.Layout(align_items="center"))
+        controls = w.VBox(
+            [
+                w.HBox([self.prev_button, self.index, self.next_button]),
+                self.end,
+                self.k_slider,
+                self.measure_menu,
+                self.cmap_menu,
+                self.global_view,
+                self.link_cameras,
+                self.readout,
+            ]
+        )
+        bar = w.HBox(
+            [self.colorbar_low, self.colorbar, self.colorbar_high, self.colorbar_label],
+            layout=w.Layout(align_items="center"),
+        )
         self.widget = w.VBox([titles, views, bar, w.HBox([controls, self.sv_image]), self.status])
         self._on_link()
         self._redraw()
@@ -150,7 +192,8 @@ class MapInspector(_Widgets):
     @classmethod
     def from_files(cls, source_path, target_path, map_path, base=0, **kwargs):
         """Inspector for meshes and a map read from files (see :func:`mapwidget.load_map`)."""
-        return cls(load_shape(source_path), load_shape(target_path), load_map(map_path, base=base), **kwargs)
+        target = load_shape(target_path)
+        return cls(load_shape(source_path), target, load_map(map_path, base=base, n_target=target.n_vertices), **kwargs)
 
     def __repr__(self):
         a = self.analysis
@@ -180,7 +223,9 @@ class MapInspector(_Widgets):
         else:
             measure = change["new"]
         a = self._full
-        self._full = analyze_map(a.source, a.target, a.map, k=a.target_basis.k, k_source=a.k_source, measure=measure, **self._analysis_kwargs)
+        self._full = analyze_map(
+            a.source, a.target, a.map, k=a.target_basis.k, k_source=a.k_source, measure=measure, **self._analysis_kwargs
+        )
         self.analysis = self._full.at_scale(self.k_slider.value)
         self._redraw()
 
@@ -231,7 +276,7 @@ class MapInspector(_Widgets):
         j = self.selected_index
         cmap = self.cmap_menu.value
         if self.global_view.value:
-            src_rgb, tgt_rgb = xyz_colors(a.source.vertices, a.target.vertices, a.map)
+            src_rgb, tgt_rgb = xyz_colors(a.target.vertices, a.map)
             self.colorbar.layout.visibility = "hidden"
             self.colorbar_low.value = self.colorbar_high.value = ""
             self.colorbar_label.value = "global view: target XYZ as RGB, pulled back to the source"
@@ -246,7 +291,9 @@ class MapInspector(_Widgets):
             self.colorbar.layout.visibility = "visible"
             self.colorbar_low.value = f"<div style='text-align:right;padding-right:6px'>{vmin:.3g}</div>"
             self.colorbar_high.value = f"<div style='padding-left:6px'>{vmax:.3g}</div>"
-            self.colorbar_label.value = f"w<sub>{j + 1}</sub> on both shapes, one scale (s<sub>{j + 1}</sub> = {a.singular_values[j]:.3f})"
+            self.colorbar_label.value = (
+                f"w<sub>{j + 1}</sub> on both shapes, one scale (s<sub>{j + 1}</sub> = {a.singular_values[j]:.3f})"
+            )
         self.source_view.set_colors(src_rgb)
         self.target_view.set_colors(tgt_rgb)
         self.sv_image.value = self.sv_plot.render(a.singular_values, j, title=f"singular values, k = {a.k}")
@@ -297,7 +344,9 @@ class CollectionInspector(_Widgets):
         Passed to :func:`mapwidget.analyze_collection`.
     """
 
-    def __init__(self, sources, target=None, maps=None, k=30, width=400, height=360, cmap=DEFAULT_CMAP, **analysis_kwargs):
+    def __init__(
+        self, sources, target=None, maps=None, k=30, width=400, height=360, cmap=DEFAULT_CMAP, **analysis_kwargs
+    ):
         import ipywidgets as w
 
         from ..analysis import CollectionAnalysis, analyze_collection
@@ -306,7 +355,9 @@ class CollectionInspector(_Widgets):
             self.collection = sources
         else:
             if target is None or maps is None:
-                raise TypeError("CollectionInspector(sources, target, maps, ...) needs the target and the maps, or a CollectionAnalysis")
+                raise TypeError(
+                    "CollectionInspector(sources, target, maps, ...) needs the target and the maps, or a CollectionAnalysis"
+                )
             self.collection = analyze_collection(sources, target, maps, k=k, **analysis_kwargs)
         c = self.collection
         self._size = (width, height)
@@ -323,7 +374,13 @@ class CollectionInspector(_Widgets):
         for control in (self.function, self.map_menu, self.cmap_menu):
             control.observe(self._guard(self._redraw), names="value")
         views = w.HBox([self.source_box, self.target_view.renderer])
-        self.widget = w.VBox([views, w.HBox([w.VBox([self.function, self.map_menu, self.cmap_menu, self.readout]), self.bars]), self.status])
+        self.widget = w.VBox(
+            [
+                views,
+                w.HBox([w.VBox([self.function, self.map_menu, self.cmap_menu, self.readout]), self.bars]),
+                self.status,
+            ]
+        )
         self._redraw()
 
     def __repr__(self):
@@ -360,14 +417,7 @@ class CollectionInspector(_Widgets):
 
 
 def _bar_png(norms, selected, names, j, width=360, height=260):
-    from matplotlib.figure import Figure
-
-    from .plot import png_bytes
-
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    fig = Figure(figsize=(width / 100, height / 100), dpi=100)
-    FigureCanvasAgg(fig)
+    fig, canvas = agg_figure(width, height)
     ax = fig.add_subplot(1, 1, 1)
     colors = ["tab:orange" if n == selected else "0.6" for n in range(len(norms))]
     ax.bar(np.arange(len(norms)), norms, color=colors)
@@ -378,5 +428,5 @@ def _bar_png(norms, selected, names, j, width=360, height=260):
     ax.set_ylabel(f"‖C_i V_{j + 1}‖")
     ax.set_title("how much each map distorts this function", fontsize=9)
     fig.tight_layout()
-    fig.canvas.draw()
-    return png_bytes(np.asarray(fig.canvas.buffer_rgba())[..., :3])
+    canvas.draw()
+    return canvas_png(canvas)

@@ -15,7 +15,7 @@ import numpy as np
 
 from .static import plot_singular_values
 
-__all__ = ["SingularValuePlot", "colorbar_png", "png_bytes"]
+__all__ = ["SingularValuePlot", "colorbar_png", "png_bytes", "agg_figure", "canvas_png"]
 
 
 def png_bytes(rgb):
@@ -25,6 +25,20 @@ def png_bytes(rgb):
     buf = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="png", compress_level=1)
     return buf.getvalue()
+
+
+def agg_figure(width, height):
+    """An off-screen matplotlib figure of ``width`` x ``height`` pixels and its Agg canvas."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(width / 100, height / 100), dpi=100)
+    return figure, FigureCanvasAgg(figure)
+
+
+def canvas_png(canvas):
+    """PNG bytes of what an Agg canvas holds now (after ``draw`` or a blit)."""
+    return png_bytes(np.asarray(canvas.buffer_rgba())[..., :3])
 
 
 class SingularValuePlot:
@@ -37,11 +51,7 @@ class SingularValuePlot:
     """
 
     def __init__(self, width=360, height=260):
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-
-        self.figure = Figure(figsize=(width / 100, height / 100), dpi=100)
-        self.canvas = FigureCanvasAgg(self.figure)
+        self.figure, self.canvas = agg_figure(width, height)
         self.ax = self.figure.add_subplot(1, 1, 1)
         self._values = None
         self._background = None
@@ -55,7 +65,9 @@ class SingularValuePlot:
         self.figure.tight_layout()
         self.canvas.draw()
         self._background = self.canvas.copy_from_bbox(self.figure.bbox)
-        self._marker = self.ax.scatter([1], [singular_values[0]], s=130, facecolors="none", edgecolors="k", linewidths=1.6, animated=True)
+        self._marker = self.ax.scatter(
+            [1], [singular_values[0]], s=130, facecolors="none", edgecolors="k", linewidths=1.6, animated=True
+        )
         self._values = np.array(singular_values, copy=True)
 
     def render(self, singular_values, selected, title=None):
@@ -66,7 +78,7 @@ class SingularValuePlot:
         self.canvas.restore_region(self._background)
         self._marker.set_offsets([[selected + 1, s[selected]]])
         self.ax.draw_artist(self._marker)
-        return png_bytes(np.asarray(self.canvas.buffer_rgba())[..., :3])
+        return canvas_png(self.canvas)
 
 
 def colorbar_png(cmap, width=420, height=18):

@@ -2,16 +2,20 @@
 
 Each shape is drawn in its own unit frame (centred, scaled to radius 1), so two
 cameras with the same pose frame their own shape; that is what lets the
-inspector link two views with a plain front-end link of the camera poses. Normals are computed here
-(pythreejs' ``computeVertexNormals`` call fails in JupyterLab), and every array
-is sent as float32/uint32/uint8 so that pythreejs neither casts nor warns.
+inspector link two views by copying one camera's pose to the other (through
+Python, when an interaction ends). Normals are computed here (pythreejs'
+``computeVertexNormals`` call fails in JupyterLab), and every array is sent as
+float32/uint32/uint8 so that pythreejs neither casts nor warns.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
-__all__ = ["ShapeView", "vertex_normals", "unit_frame", "look_at_quaternion", "camera_position", "VIEW"]
+from ..geometry import vertex_normals
+
+__all__ = ["ShapeView", "unit_frame", "look_at_quaternion", "camera_position", "VIEW"]
 
 #: Default viewing direction in the unit frame: front, a little right and above,
 #: y up (the convention of most mesh files and of the demo data).
@@ -36,22 +40,8 @@ def look_at_quaternion(position, up=(0.0, 1.0, 0.0)):
     x = np.cross(up, z)
     x = x / np.linalg.norm(x)
     y = np.cross(z, x)
-    from scipy.spatial.transform import Rotation
-
     qx, qy, qz, qw = Rotation.from_matrix(np.column_stack([x, y, z])).as_quat()
     return (float(qx), float(qy), float(qz), float(qw))
-
-
-def vertex_normals(vertices, faces):
-    """(n, 3) float32 area-weighted vertex normals (unit length; zero where undefined)."""
-    v = np.asarray(vertices, dtype=np.float64)
-    f = np.asarray(faces)
-    fn = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])  # length = 2 * area
-    n = np.zeros_like(v)
-    for c in range(3):
-        np.add.at(n, f[:, c], fn)
-    length = np.linalg.norm(n, axis=1, keepdims=True)
-    return (n / np.where(length > 0, length, 1.0)).astype(np.float32)
 
 
 def unit_frame(vertices):
@@ -94,9 +84,13 @@ class ShapeView:
         geometry = p3.BufferGeometry(
             attributes={
                 "position": p3.BufferAttribute(array=self.positions, normalized=False),
-                "normal": p3.BufferAttribute(array=vertex_normals(self.positions, shape.faces), normalized=False),
+                "normal": p3.BufferAttribute(
+                    array=vertex_normals(self.positions, shape.faces).astype(np.float32), normalized=False
+                ),
                 "color": self.colors,
-                "index": p3.BufferAttribute(array=np.ascontiguousarray(shape.faces, dtype=np.uint32).ravel(), normalized=False),
+                "index": p3.BufferAttribute(
+                    array=np.ascontiguousarray(shape.faces, dtype=np.uint32).ravel(), normalized=False
+                ),
             }
         )
         material = p3.MeshLambertMaterial(vertexColors="VertexColors", side="DoubleSide")
@@ -115,7 +109,15 @@ class ShapeView:
             p3.AmbientLight(color="white", intensity=0.15),
         ]
         position = camera_position()
-        self.camera = p3.PerspectiveCamera(position=position, quaternion=look_at_quaternion(position), up=[0, 1, 0], fov=FOV, aspect=width / height, near=0.05, far=50)
+        self.camera = p3.PerspectiveCamera(
+            position=position,
+            quaternion=look_at_quaternion(position),
+            up=[0, 1, 0],
+            fov=FOV,
+            aspect=width / height,
+            near=0.05,
+            far=50,
+        )
         self.scene = p3.Scene(children=[self.mesh, self.marker, *lights], background=background)
         self.orbit = p3.OrbitControls(controlling=self.camera)
         controls = [self.orbit]
@@ -127,7 +129,16 @@ class ShapeView:
         # construction, and the update that link would send arrives while the
         # front-end model is still being built ("Error setting state: t.on is not
         # a function" in JupyterLab 4).
-        self.renderer = p3.Renderer(scene=self.scene, camera=self.camera, controls=controls, width=width, height=height, _width=width, _height=height, antialias=True)
+        self.renderer = p3.Renderer(
+            scene=self.scene,
+            camera=self.camera,
+            controls=controls,
+            width=width,
+            height=height,
+            _width=width,
+            _height=height,
+            antialias=True,
+        )
 
     def set_colors(self, rgb):
         """Replace the vertex colours, (n, 3) floats in [0, 1]; sent as uint8."""

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..geometry import face_normals
 from .colors import DEFAULT_CMAP, shared_range, to_rgb
 
 __all__ = ["plot_analysis", "plot_shapes", "plot_singular_values", "draw_shape"]
@@ -14,8 +15,7 @@ __all__ = ["plot_analysis", "plot_shapes", "plot_singular_values", "draw_shape"]
 
 def _light(v, f):
     """Per-face Lambert shading factor in [0.35, 1] from a fixed light."""
-    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    n = face_normals(v, f)
     light = np.array([0.3, -0.5, 0.8])
     light /= np.linalg.norm(light)
     return 0.35 + 0.65 * np.abs(n @ light)
@@ -45,7 +45,7 @@ def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-
     ax.set_axis_off()
 
 
-def plot_singular_values(ax, singular_values, selected=None, stretch=None):
+def plot_singular_values(ax, singular_values, selected=None):
     """All s_i against i, a line at 1, the stretch (> 1) and shrink (< 1) ends coloured."""
     s = np.asarray(singular_values)
     i = np.arange(1, s.size + 1)
@@ -54,7 +54,15 @@ def plot_singular_values(ax, singular_values, selected=None, stretch=None):
     ax.scatter(i[s < 1], s[s < 1], c="tab:blue", s=18, label="shrink (s < 1)")
     ax.plot(i, s, color="0.6", lw=0.8, zorder=0)
     if selected is not None:
-        ax.scatter([selected + 1], [s[selected]], s=120, facecolors="none", edgecolors="k", lw=1.5, label=f"selected: s_{selected + 1} = {s[selected]:.3f}")
+        ax.scatter(
+            [selected + 1],
+            [s[selected]],
+            s=120,
+            facecolors="none",
+            edgecolors="k",
+            lw=1.5,
+            label=f"selected: s_{selected + 1} = {s[selected]:.3f}",
+        )
     ax.set_xlabel("index i")
     ax.set_ylabel("singular value $s_i$")
     ax.legend(loc="best", fontsize=8, frameon=False)
@@ -94,13 +102,32 @@ def plot_analysis(analysis, index=0, cmap=DEFAULT_CMAP, elev=20, azim=-65, figsi
     plot_singular_values(ax_s, analysis.singular_values, selected=index)
     ax_s.set_title(f"singular values (k = {k})", fontsize=10)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
-    fig.colorbar(sm, ax=[ax_m, ax_n], orientation="horizontal", fraction=0.05, pad=0.02, label=f"$w_{{{index + 1}}}$ (shared scale)")
+    fig.colorbar(
+        sm,
+        ax=[ax_m, ax_n],
+        orientation="horizontal",
+        fraction=0.05,
+        pad=0.02,
+        label=f"$w_{{{index + 1}}}$ (shared scale)",
+    )
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return fig
 
 
-def plot_shapes(panels, ncols=None, shared=False, cmap=DEFAULT_CMAP, elev=20, azim=-65, zoom=1.8, panel_size=3.0, colorbar=True, path=None, dpi=110):
+def plot_shapes(
+    panels,
+    ncols=None,
+    shared=False,
+    cmap=DEFAULT_CMAP,
+    elev=20,
+    azim=-65,
+    zoom=1.8,
+    panel_size=3.0,
+    colorbar=True,
+    path=None,
+    dpi=110,
+):
     """A row (or grid) of shapes, each coloured by its own function.
 
     Parameters
@@ -134,7 +161,9 @@ def plot_shapes(panels, ncols=None, shared=False, cmap=DEFAULT_CMAP, elev=20, az
     for i, (shape, values, title) in enumerate(panels):
         values = np.asarray(values, dtype=float)
         if values.shape != (shape.n_vertices,):
-            raise ValueError(f"panel {i} ({title!r}): values have shape {values.shape} but the shape has {shape.n_vertices} vertices")
+            raise ValueError(
+                f"panel {i} ({title!r}): values have shape {values.shape} but the shape has {shape.n_vertices} vertices"
+            )
         vmin, vmax = common if shared else shared_range(values)
         ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
         draw_shape(ax, shape, values, vmin, vmax, cmap, elev, azim, zoom)

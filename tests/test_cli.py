@@ -1,0 +1,107 @@
+"""The command line as a user meets it: help, messages in flag words, pipes, early checks."""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import mapwidget as mw
+from mapwidget import cli, datasets
+
+
+def _run(*args, cwd=None, **kwargs):
+    return subprocess.run(
+        [sys.executable, "-m", "mapwidget", *map(str, args)], capture_output=True, text=True, cwd=cwd, **kwargs
+    )
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("cli")
+    demo = datasets.demo_pair(subdivisions=3)
+    demo.source.to_trimesh().export(folder / "m.off")
+    demo.target.to_trimesh().export(folder / "n.off")
+    mw.save_map(folder / "t0.txt", demo.map)
+    mw.save_map(folder / "t1.txt", demo.map, base=1)
+    np.savetxt(folder / "pairs.txt", np.column_stack([demo.map, np.arange(demo.source.n_vertices)]), fmt="%d")
+    return folder
+
+
+def test_help_shows_defaults_and_an_example():
+    text = cli.build_parser()._subparsers._group_actions[0].choices["analyze"].format_help()
+    assert "(default: 0)" in text and "--base {0,1}" in text  # the map's base
+    assert "(default: 30)" in text  # k
+    assert "example: mapwidget analyze" in text
+    assert "examples:" in cli.build_parser().format_help()
+
+
+def test_messages_name_the_flags(files):
+    done = _run("analyze", "m.off", "n.off", "t1.txt", "--quiet", "--no-cache", cwd=files)
+    assert done.returncode == 2
+    assert "load it with --base 1" in done.stderr and "base=1" not in done.stderr
+    done = _run("analyze", "m.off", "n.off", "t0.txt", "--base", "1", "--quiet", "--no-cache", cwd=files)
+    assert done.returncode == 2 and "use --base 0" in done.stderr
+
+
+def test_two_column_file_is_named_as_such(files):
+    done = _run("analyze", "m.off", "n.off", "pairs.txt", "--quiet", "--no-cache", cwd=files)
+    assert done.returncode == 0
+    assert (
+        "mapwidget: warning: pairs.txt: the map file has 2 columns; the first was used (pass --column 1 to read another)"
+        in done.stderr
+    )
+
+
+def test_figure_path_is_checked_before_the_analysis(files):
+    done = _run("analyze", "m.off", "n.off", "t0.txt", "-o", "figure.xyz", "--quiet", "--no-cache", cwd=files)
+    assert done.returncode == 2
+    assert "cannot write a .xyz figure; use one of" in done.stderr and ".png" in done.stderr
+    assert "singular values" not in done.stdout  # nothing was analysed
+    done = _run("demo", "-o", files / "missing" / "demo.png", "--quiet", "--no-cache")
+    assert done.returncode == 2 and "does not exist" in done.stderr and done.stdout == ""
+
+
+def test_a_closed_pipe_ends_quietly_and_the_work_completes(files):
+    # the reader is gone before the first line is written, as with `| head` on a long output
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        done = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "mapwidget",
+                "analyze",
+                "m.off",
+                "n.off",
+                "t0.txt",
+                "--k",
+                "10",
+                "--quiet",
+                "--save",
+                "a.npz",
+            ],
+            stdout=write,
+            stderr=subprocess.PIPE,
+            text=True,
+            cwd=files,
+        )
+    finally:
+        os.close(write)
+    assert done.returncode == 0, done.stderr
+    assert "Broken pipe" not in done.stderr and "BrokenPipeError" not in done.stderr
+    assert mw.MapAnalysis.load(files / "a.npz").k == 10
+
+
+def test_demo_table_is_aligned():
+    done = _run("demo", "--quiet", "--no-cache")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("planted defects"))
+    table = lines[start + 1 : start + 5]
+    assert table[0].split() == ["planted", "region", "indicator", "AUC"]
+    # the AUC column starts at one position in every row
+    assert len({line.rindex(" ") for line in table}) == 1
+    assert all(float(line.split()[-1]) > 0.9 for line in table[1:])

@@ -1,0 +1,37 @@
+"""The house rules CI enforces: ruff (lint and format) and an API reference that builds without warnings."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _run(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", *args], cwd=cwd, capture_output=True, text=True)
+
+
+@pytest.mark.parametrize(
+    "command", [("ruff", "check", "."), ("ruff", "format", "--check", ".")], ids=["lint", "format"]
+)
+def test_ruff(command):
+    # configured in pyproject.toml; the notebooks are included on purpose
+    done = _run(*command)
+    assert done.returncode == 0, (
+        f"ruff {' '.join(command[1:])} found problems (run it to see and fix them):\n{done.stdout[-3000:]}{done.stderr[-1000:]}"
+    )
+
+
+def test_api_reference_builds_without_warnings(tmp_path):
+    done = _run("sphinx", "-W", "--keep-going", "-q", "-b", "html", "docs", str(tmp_path))
+    assert done.returncode == 0, f"the docs build warned or failed:\n{done.stderr[-4000:]}"
+    api = (tmp_path / "api.html").read_text()
+    # every public name of the package has its entry, with its numpydoc sections rendered
+    import mapwidget
+
+    for name in mapwidget.__all__:
+        where = f"{getattr(mapwidget, name).__module__}.{name}"
+        assert f'id="{where}"' in api, f"{where} is missing from the API reference"
+    assert "Parameters" in api and "Returns" in api
