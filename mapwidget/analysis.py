@@ -279,10 +279,12 @@ class MapAnalysis:
         phi_m = self.source_basis.eigenvectors
         if vertices is not None:
             vertices = np.asarray(vertices, dtype=np.int64)
-            if vertices.ndim != 1 or (
-                vertices.size and (vertices.min() < 0 or vertices.max() >= self.source.n_vertices)
-            ):
-                raise ValueError(f"vertices must be source vertex indices in 0..{self.source.n_vertices - 1}")
+            n = self.source.n_vertices
+            if vertices.ndim != 1:
+                raise ValueError(f"vertices must be a 1-D array of source vertex indices, got shape {vertices.shape}")
+            bad = vertices[(vertices < 0) | (vertices >= n)]
+            if bad.size:
+                raise ValueError(f"vertices holds {bad[0]}, but source vertex indices lie in 0..{n - 1}")
             phi_m = phi_m[vertices]
         if basis == "singular":
             target_emb = phi_n @ self.V[:, :r]

@@ -252,9 +252,11 @@ def default_jobs():
 def blas_threads_per_job(n_jobs):
     """BLAS threads each of ``n_jobs`` parallel workers may use: the cores shared out.
 
-    A worker left at BLAS's default takes every core, so two workers on two
-    cores run four busy threads; with OpenBLAS that made the slicing solver
-    3-4 times slower (``benchmarks/README.md``, "BLAS threads in workers").
+    joblib caps its workers' BLAS threads by itself only when no thread count
+    is set in the environment; with ``OPENBLAS_NUM_THREADS`` (or
+    ``OMP_NUM_THREADS``) set, as on many clusters and CI machines, every
+    worker inherits it, and two workers with two threads each on two cores
+    made the slicing solver 2.4-4.7 times slower (``benchmarks/blas_threads.py``).
     """
     return max(1, (os.cpu_count() or 1) // max(1, int(n_jobs)))
 

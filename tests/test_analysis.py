@@ -245,8 +245,11 @@ def test_reconstruction_at_sampled_vertices_equals_the_full_map():
     for basis in ("singular", "laplace"):
         for r in (1, 3, 20):
             np.testing.assert_array_equal(a.reconstruct_map(r, basis, vertices=some), a.reconstruct_map(r, basis)[some])
-    with pytest.raises(ValueError, match="source vertex indices"):
-        a.reconstruct_map(3, vertices=[d.source.n_vertices])
+    with pytest.raises(
+        ValueError,
+        match=f"vertices holds {d.source.n_vertices}, but source vertex indices lie in 0..{d.source.n_vertices - 1}",
+    ):
+        a.reconstruct_map(3, vertices=[0, d.source.n_vertices])
     # sampling in reconstruction_error gives the mean over the sample of the full map's errors
     ranks, err = mw.reconstruction_error(
         d.source, d.target, d.map, k=20, ranks=[4], basis="laplace", n_samples=100, seed=3

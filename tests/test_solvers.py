@@ -108,8 +108,8 @@ def test_inertia_count_of_factorisation():
 
 
 def test_parallel_bands_run_with_the_cores_shared_out(monkeypatch):
-    # two workers at BLAS's default would each take every core; on 2 cores that
-    # made slicing 3-4 times slower
+    # with a thread count in the environment each worker would inherit it; two
+    # workers with two threads on 2 cores made slicing 2.4-4.7 times slower
     import joblib
 
     asked = []
