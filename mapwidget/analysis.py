@@ -7,6 +7,7 @@ back from the target N to the source M, and ``C`` has shape ``(k_source, k)``.
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -141,13 +142,13 @@ class MapAnalysis:
 
     def __init__(
         self,
-        source,
-        target,
-        t,
-        source_basis,
-        target_basis,
-        k=None,
-        measure=("area", "area"),
+        source: ShapeLike,
+        target: ShapeLike,
+        t: ArrayLike,
+        source_basis: LaplaceBasis,
+        target_basis: LaplaceBasis,
+        k: int | None = None,
+        measure: tuple[str, str] = ("area", "area"),
         _svd=None,
         _C_full=None,
         _checked=False,
@@ -183,19 +184,19 @@ class MapAnalysis:
 
     # -- functions -----------------------------------------------------------
     @property
-    def target_functions(self):
+    def target_functions(self) -> np.ndarray:
         return self.target_basis.eigenvectors[:, : self.k] @ self.V
 
     @property
-    def source_functions(self):
+    def source_functions(self) -> np.ndarray:
         return pullback(self.target_functions, self.map)
 
     @property
-    def projected_source_functions(self):
+    def projected_source_functions(self) -> np.ndarray:
         """(n_source, k) ndarray: ``Φ_M U_i``, the smooth counterpart on M (paper §4.2)."""
         return self.source_basis.eigenvectors @ self.U
 
-    def indicators(self, indices):
+    def indicators(self, indices: int | ArrayLike) -> Indicators:
         """Indicators at any positions of the descending singular values.
 
         Parameters
@@ -214,22 +215,22 @@ class MapAnalysis:
         w = self.target_basis.eigenvectors[:, : self.k] @ self.V[:, idx]
         return Indicators(idx, self.singular_values[idx], w, pullback(w, self.map))
 
-    def _check_r(self, r):
+    def _check_r(self, r: int) -> int:
         if not 1 <= int(r) <= self.k:
             raise ValueError(f"r must be between 1 and k={self.k}, got {r}")
         return int(r)
 
-    def stretch(self, r=1):
+    def stretch(self, r: int = 1) -> Indicators:
         """The r most stretching pairs ``(w_h, s_h)``: largest singular values first."""
         return self.indicators(np.arange(self._check_r(r)))
 
-    def shrink(self, r=1):
+    def shrink(self, r: int = 1) -> Indicators:
         """The r most shrinking pairs ``(w_l, s_l)``: smallest singular value first."""
         r = self._check_r(r)
         return self.indicators(np.arange(self.k - 1, self.k - 1 - r, -1))
 
     # -- scale -----------------------------------------------------------------
-    def at_scale(self, k):
+    def at_scale(self, k: int) -> MapAnalysis:
         """The analysis at another scale ``k <= target_basis.k``: only the SVD is redone."""
         k = int(k)
         if not 1 <= k <= self.target_basis.k:
@@ -247,7 +248,9 @@ class MapAnalysis:
         )
 
     # -- map summary (paper §4.5) ----------------------------------------------
-    def reconstruct_map(self, r=None, basis="singular", *, vertices=None):
+    def reconstruct_map(
+        self, r: int | None = None, basis: str = "singular", *, vertices: ArrayLike | None = None
+    ) -> np.ndarray:
         """Point-to-point map rebuilt from r functions (paper §4.5, Fig. 7).
 
         For every function ``a`` on N, ``Φ_N[T(x)] a ≈ Φ_M[x] C a``. Restricted to
@@ -297,11 +300,11 @@ class MapAnalysis:
         return spectral_to_pointwise(source_emb, target_emb)
 
     # -- classic measures ------------------------------------------------------
-    def area_distortion(self):
+    def area_distortion(self) -> np.ndarray:
         """Naive per-vertex ratio ``μ_M(x) / μ_N(T(x))`` (paper Fig. 2c), ``(n_source,)``."""
         return area_distortion(self.source_basis.mass, self.target_basis.mass, self.map)
 
-    def orthogonality_error(self):
+    def orthogonality_error(self) -> float:
         """``‖CᵀC − I‖_F``: zero exactly when the map is measure preserving at this scale."""
         return orthogonality_error(self.C)
 
@@ -314,7 +317,7 @@ class MapAnalysis:
         )
 
     # -- persistence -----------------------------------------------------------
-    def save(self, path):
+    def save(self, path: str | os.PathLike) -> None:
         """Write everything to a ``.npz`` file; :meth:`load` restores it exactly."""
         meta = {
             "format": _FORMAT,
@@ -346,7 +349,7 @@ class MapAnalysis:
         )
 
     @classmethod
-    def load(cls, path):
+    def load(cls, path: str | os.PathLike) -> MapAnalysis:
         """Read an analysis written by :meth:`save`."""
         with np.load(path, allow_pickle=False) as d:
             if "meta" not in d.files:
@@ -554,7 +557,7 @@ class CollectionAnalysis:
         For each function, the maps ordered from most to least distorting.
     """
 
-    def __init__(self, analyses):
+    def __init__(self, analyses: Sequence[MapAnalysis]):
         if not analyses:
             raise ValueError("a collection needs at least one map")
         self.analyses = list(analyses)
@@ -574,18 +577,18 @@ class CollectionAnalysis:
         self.ranking = np.argsort(-distortion.T, axis=1, kind="stable")
 
     @property
-    def n_maps(self):
+    def n_maps(self) -> int:
         return len(self.analyses)
 
     @property
-    def target_functions(self):
+    def target_functions(self) -> np.ndarray:
         return self.target_basis.eigenvectors[:, : self.k] @ self.V
 
-    def source_functions(self, i):
+    def source_functions(self, i: int) -> np.ndarray:
         """(n_source_i, k) ndarray: the joint functions pulled back to source i."""
         return pullback(self.target_functions, self.maps[i])
 
-    def most_distorting(self, j=0):
+    def most_distorting(self, j: int = 0) -> int:
         """Index of the map that distorts joint function j the most."""
         return int(self.ranking[j, 0])
 

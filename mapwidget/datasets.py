@@ -14,8 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
+from numpy.typing import ArrayLike
 
-from .io import as_shape
+from .io import ShapeLike, as_shape
 from .metrics import geodesic_distances
 from .nearest import nearest_neighbors
 from .shape import Shape
@@ -32,7 +33,7 @@ __all__ = [
 ]
 
 
-def data_path(*parts):
+def data_path(*parts: str) -> Path | None:
     """Path to a file of the real-data folder ``$MAPWIDGET_DATA``, or None.
 
     Real meshes are not shipped (their licences forbid it); notebooks and tests
@@ -77,19 +78,21 @@ class DemoData:
         return iter((self.source, self.target, self.map))
 
 
-def icosphere(subdivisions=3, radius=1.0, name="sphere"):
+def icosphere(subdivisions: int = 3, radius: float = 1.0, name: str = "sphere") -> Shape:
     """Unit icosphere (trimesh), as a Shape."""
     m = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
     return Shape(m.vertices, m.faces, name=name)
 
 
-def geodesic_ball(shape, center, radius):
+def geodesic_ball(shape: ShapeLike, center: int, radius: float) -> np.ndarray:
     """(n_vertices,) bool mask of vertices within graph distance ``radius`` of ``center``."""
     shape = as_shape(shape)
     return geodesic_distances(shape, [int(center)])[0] <= radius
 
 
-def collapse_patch(shape, t, center, radius, to):
+def collapse_patch(
+    shape: ShapeLike, t: ArrayLike, center: int, radius: float, to: int
+) -> tuple[np.ndarray, np.ndarray]:
     """Plant a collapse: send a geodesic patch of the source to one target vertex.
 
     Parameters
@@ -118,7 +121,7 @@ def collapse_patch(shape, t, center, radius, to):
     return t, patch
 
 
-def sphere_north_pole(subdivisions=4, fraction=0.03, seed=0):
+def sphere_north_pole(subdivisions: int = 4, fraction: float = 0.03, seed: int = 0) -> DemoData:
     """The paper's Figure 3: an identity map that sends scattered vertices to the pole.
 
     Parameters
@@ -178,7 +181,7 @@ def _limb_weights(directions):
     return out
 
 
-def creature(subdivisions=4, name="creature"):
+def creature(subdivisions: int = 4, name: str = "creature") -> tuple[Shape, dict[str, np.ndarray]]:
     """A smooth four-legged body with head and tail (star-shaped, genus 0).
 
     Returns
@@ -199,7 +202,7 @@ def creature(subdivisions=4, name="creature"):
     return Shape(v, sphere.faces[:, [0, 1, 2]], name=name), limbs
 
 
-def demo_pair(subdivisions=4, inflate=1.6, patch_radius=0.35):
+def demo_pair(subdivisions: int = 4, inflate: float = 1.6, patch_radius: float = 0.35) -> DemoData:
     """A creature and a posed, partly inflated copy, with a map carrying two defects.
 
     Defects planted in the map source → target:

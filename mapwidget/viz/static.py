@@ -5,10 +5,21 @@ No browser is needed, so these serve paper figures, READMEs and CI.
 
 from __future__ import annotations
 
-import numpy as np
+import os
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..analysis import MapAnalysis
 from ..geometry import face_normals
+from ..shape import Shape
 from .colors import DEFAULT_CMAP, shared_range, to_rgb
+
+if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 __all__ = ["plot_analysis", "plot_shapes", "plot_singular_values", "draw_shape"]
 
@@ -45,7 +56,7 @@ def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-
     ax.set_axis_off()
 
 
-def plot_singular_values(ax, singular_values, selected=None):
+def plot_singular_values(ax: Axes, singular_values: ArrayLike, selected: int | None = None) -> None:
     """All s_i against i, a line at 1, the stretch (> 1) and shrink (< 1) ends coloured."""
     s = np.asarray(singular_values)
     i = np.arange(1, s.size + 1)
@@ -69,7 +80,16 @@ def plot_singular_values(ax, singular_values, selected=None):
     ax.grid(alpha=0.3)
 
 
-def plot_analysis(analysis, index=0, cmap=DEFAULT_CMAP, elev=20, azim=-65, figsize=(12, 4.2), path=None, dpi=110):
+def plot_analysis(
+    analysis: MapAnalysis,
+    index: int = 0,
+    cmap: str = DEFAULT_CMAP,
+    elev: float = 20,
+    azim: float = -65,
+    figsize: tuple[float, float] = (12, 4.2),
+    path: str | os.PathLike | None = None,
+    dpi: int = 110,
+) -> Figure:
     """Figure of one indicator on both shapes plus the singular-value plot.
 
     Parameters
@@ -116,18 +136,18 @@ def plot_analysis(analysis, index=0, cmap=DEFAULT_CMAP, elev=20, azim=-65, figsi
 
 
 def plot_shapes(
-    panels,
-    ncols=None,
-    shared=False,
-    cmap=DEFAULT_CMAP,
-    elev=20,
-    azim=-65,
-    zoom=1.8,
-    panel_size=3.0,
-    colorbar=True,
-    path=None,
-    dpi=110,
-):
+    panels: Sequence[tuple[Shape, ArrayLike, str]],
+    ncols: int | None = None,
+    shared: bool = False,
+    cmap: str = DEFAULT_CMAP,
+    elev: float = 20,
+    azim: float = -65,
+    zoom: float = 1.8,
+    panel_size: float = 3.0,
+    colorbar: bool = True,
+    path: str | os.PathLike | None = None,
+    dpi: int = 110,
+) -> Figure:
     """A row (or grid) of shapes, each coloured by its own function.
 
     Parameters
