@@ -22,6 +22,9 @@ napoleon_google_docstring = False
 napoleon_numpy_docstring = True
 napoleon_use_rtype = False
 autodoc_typehints = "none"  # the docstrings state types with shapes, e.g. (n_vertices, k) ndarray
+# napoleon turns type phrases such as "(vertices, faces)" into cross-references;
+# they are prose, not links, and "vertices" names attributes of two classes
+suppress_warnings = ["ref.python"]
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "show-inheritance": False}
 # the widget layer's optional dependencies may be missing where the docs are built

@@ -22,9 +22,11 @@ from .exceptions import MapWarning, MeshWarning
 from .fmap import functional_map, pullback
 from .io import as_shape, load_map, load_shape, load_vts, map_from_vts, save_map
 from .metrics import (
+    ErrorCurve,
     area_distortion,
     coverage,
     detection_auc,
+    error_curve,
     geodesic_error,
     orthogonality_error,
     smoothed_area_distortion,
@@ -35,7 +37,7 @@ from .spectrum import LaplaceBasis, hks, laplace_basis, vertex_measure
 
 __version__ = "0.2.0.dev0"
 
-_VIZ = {"MapInspector", "CollectionInspector", "plot_analysis", "plot_shapes"}
+_VIZ = {"MapInspector", "CollectionInspector", "plot_analysis", "plot_shapes", "plot_error_curves"}
 
 
 def __getattr__(name):
@@ -78,8 +80,11 @@ __all__ = [
     "reconstruction_error",
     "detection_auc",
     "support_area",
+    "error_curve",
+    "ErrorCurve",
     "MapInspector",
     "CollectionInspector",
     "plot_analysis",
     "plot_shapes",
+    "plot_error_curves",
 ]

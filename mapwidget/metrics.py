@@ -7,6 +7,8 @@ exact enough to count "edges away".
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
@@ -25,6 +27,9 @@ __all__ = [
     "geodesic_error",
     "detection_auc",
     "support_area",
+    "error_curve",
+    "ErrorCurve",
+    "DEFAULT_THRESHOLDS",
     "UNITS",
 ]
 
@@ -158,7 +163,28 @@ def geodesic_error(
 
 def truth_vertices(target, t_true, n_source, mask, n_samples, seed):
     """Source vertices where the ground truth is checked and, optionally, sampled."""
-    idx = np.arange(n_source) if mask is None else np.flatnonzero(np.asarray(mask, dtype=bool))
+    truth = np.asarray(t_true)
+    if truth.shape != (n_source,):
+        raise ValueError(
+            f"the ground truth has shape {truth.shape} but the map has {n_source} entries; give one per source vertex"
+        )
+    if mask is None:
+        unknown = int(np.count_nonzero(truth < 0)) if truth.dtype.kind in "iuf" else 0
+        if unknown:
+            raise ValueError(
+                f"the ground truth is -1 (unknown) at {unknown} of {n_source} source vertices; "
+                "pass its mask (map_from_vts returns (t, mask)) so that only known entries are scored"
+            )
+        idx = np.arange(n_source)
+    else:
+        mask = np.asarray(mask)
+        if mask.shape != (n_source,) or mask.dtype.kind != "b":
+            raise ValueError(
+                f"mask must be a boolean array with one entry per source vertex ({n_source},), got {mask.dtype} {mask.shape}"
+            )
+        idx = np.flatnonzero(mask)
+        if idx.size == 0:
+            raise ValueError("mask is False everywhere: there is no ground truth to score against")
     # only the entries under the mask are ground truth (map_from_vts leaves -1 elsewhere)
     t_true = np.asarray(t_true).copy()
     t_true[np.setdiff1d(np.arange(n_source), idx)] = 0
@@ -185,6 +211,106 @@ def errors_at(target, maps, t_true, idx):
         for m, t in enumerate(maps):
             errors[m, sel] = rows[inverse[sel] - start, np.asarray(t)[idx[sel]]]
     return errors
+
+
+#: Error thresholds of :func:`error_curve`, in units of the target's √area: 0 to 0.25,
+#: the range shape-matching papers plot since Kim, Lipman & Funkhouser 2011.
+DEFAULT_THRESHOLDS = np.linspace(0.0, 0.25, 101)
+
+
+@dataclass(frozen=True)
+class ErrorCurve:
+    """The cumulative geodesic error of a map against ground truth.
+
+    Attributes
+    ----------
+    thresholds : (m,) ndarray
+        Increasing error thresholds ε, in units of the target's √area.
+    fraction : (m,) ndarray
+        Fraction of the scored points whose error is at most ε.
+    errors : (n_points,) ndarray
+        Geodesic error of each scored point, in units of the target's √area.
+    vertices : (n_points,) int ndarray
+        The source vertices that were scored (where the truth is known).
+    """
+
+    thresholds: np.ndarray
+    fraction: np.ndarray
+    errors: np.ndarray
+    vertices: np.ndarray
+
+    @property
+    def auc(self) -> float:
+        """Area under the curve divided by the threshold range: 1 for a perfect map."""
+        width = self.thresholds[-1] - self.thresholds[0]
+        area = float(np.sum(np.diff(self.thresholds) * 0.5 * (self.fraction[1:] + self.fraction[:-1])))
+        return area / width
+
+    @property
+    def mean_error(self) -> float:
+        """Mean error of the scored points, in units of √area."""
+        return float(self.errors.mean())
+
+    def __repr__(self):
+        return f"ErrorCurve({self.errors.size} points, mean error {self.mean_error:.4f} √area, AUC {self.auc:.3f} on [{self.thresholds[0]:g}, {self.thresholds[-1]:g}])"
+
+
+def _check_thresholds(thresholds):
+    th = np.asarray(DEFAULT_THRESHOLDS if thresholds is None else thresholds, dtype=np.float64)
+    if th.ndim != 1 or th.size < 2:
+        raise ValueError(f"thresholds must be a 1-D array of at least 2 values, got shape {th.shape}")
+    if not np.all(np.isfinite(th)) or th[0] < 0:
+        raise ValueError(f"thresholds must be finite and non-negative, got {th[~np.isfinite(th) | (th < 0)][0]}")
+    steps = np.diff(th)
+    if np.any(steps <= 0):
+        i = int(np.flatnonzero(steps <= 0)[0])
+        raise ValueError(
+            f"thresholds must be increasing, but threshold {i + 1} ({th[i + 1]:g}) does not exceed threshold {i} ({th[i]:g})"
+        )
+    return th
+
+
+def error_curve(
+    target: ShapeLike,
+    t: ArrayLike,
+    t_true: ArrayLike,
+    mask: ArrayLike | None = None,
+    thresholds: ArrayLike | None = None,
+) -> ErrorCurve:
+    """Fraction of points whose geodesic error is at most ε, as shape-matching papers report it.
+
+    The protocol of Kim, Lipman & Funkhouser (2011): for each source point with
+    known truth, the geodesic distance on N between its image and its true
+    image, divided by √area(N); the curve is the cumulative distribution of
+    these errors. Distances are graph distances along mesh edges (Dijkstra from
+    the true images only, no n x n matrix), which slightly over-estimate
+    surface distances.
+
+    Parameters
+    ----------
+    target : Shape-like
+        N, where the distances are measured.
+    t : (n_source,) array_like of int
+        The map M → N being scored.
+    t_true : (n_source,) array_like of int
+        The true map; -1 where unknown, with ``mask``.
+    mask : (n_source,) bool array_like, optional
+        Where ``t_true`` is known (:func:`mapwidget.map_from_vts` returns it).
+        Required when ``t_true`` has -1 entries.
+    thresholds : (m,) array_like, optional
+        Increasing thresholds in units of √area; default :data:`DEFAULT_THRESHOLDS`
+        (0 to 0.25 in 101 steps).
+
+    Returns
+    -------
+    ErrorCurve
+        ``thresholds``, ``fraction``, per-point ``errors`` and ``vertices``;
+        ``auc`` is the area under the curve over the threshold range (1 = exact).
+    """
+    th = _check_thresholds(thresholds)
+    errors, vertices = geodesic_error(target, t, t_true, mask=mask, units="sqrt_area")
+    fraction = np.searchsorted(np.sort(errors), th, side="right") / errors.size
+    return ErrorCurve(th, fraction, errors, vertices)
 
 
 def support_area(w: ArrayLike, mass, energy: float = 0.5) -> float:

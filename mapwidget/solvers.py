@@ -310,6 +310,8 @@ def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
     scale = 1.0 / float(mass.sum())  # eigenvalues scale as 1 / area
     n_jobs = default_jobs() if n_jobs is None else int(n_jobs)
     if progress is not None:
+        # the caller's bar may have counted steps of its own already
+        counted_before = progress.n
         progress.total = (progress.total or 0) + k
         progress.refresh()
     band = int(min(max(band, 10), n - 1))
@@ -388,7 +390,7 @@ def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
     checkpoints = [c for c in checkpoints if c[0] < last]
     _verify(W, mass, found, checkpoints, band)
     if progress is not None:
-        progress.update(k - progress.n)
+        progress.update(counted_before + k - progress.n)
     vals, vecs = found.sorted()
     return vals[:k], vecs[:, :k]
 

@@ -82,7 +82,9 @@ def test_geodesic_error_with_partial_ground_truth_from_vts():
     err, idx = mw.geodesic_error(shape, t, truth, mask=mask)
     np.testing.assert_array_equal(idx, [0, 1, 2])
     np.testing.assert_allclose(err * shape.mean_edge_length, [0.0, 0.0, 0.25])
-    with pytest.raises(ValueError, match="negative index -1"):
+    with pytest.raises(
+        ValueError, match=r"the ground truth is -1 \(unknown\) at 22 of 25 source vertices; pass its mask"
+    ):
         mw.geodesic_error(shape, t, truth)  # without the mask, -1 is an error
 
 
@@ -111,3 +113,74 @@ def test_data_path_follows_the_environment(monkeypatch, tmp_path):
     assert datasets.data_path("sumner", "missing.off") is None
     monkeypatch.delenv("MAPWIDGET_DATA")
     assert datasets.data_path("sumner", "cat-00.off") is None
+
+
+def test_error_curve_of_a_map_off_by_a_known_distance():
+    # on a flat grid, graph distance along axis-aligned edges is exact: a map that
+    # shifts the left half by two columns is off by 2 * dx there, 0 elsewhere
+    nx, ny = 21, 11
+    v, f = grid(nx, ny, size=(2.0, 1.0))
+    shape = mw.Shape(v, f)
+    idx = np.arange(nx * ny).reshape(nx, ny)
+    t = idx.copy()
+    t[:10] = idx[2:12]
+    t = t.ravel()
+    truth = np.arange(nx * ny)
+    curve = mw.error_curve(shape, t, truth, thresholds=[0.0, 0.1, 0.2, 0.25])
+    expected_error = 2 * (2.0 / (nx - 1)) / np.sqrt(2.0)  # 2 columns of dx = 0.1, over sqrt(area = 2)
+    moved = np.isin(curve.vertices, idx[:10].ravel())
+    np.testing.assert_allclose(curve.errors[moved], expected_error)
+    np.testing.assert_allclose(curve.errors[~moved], 0.0)
+    share = 10 * ny / (nx * ny)
+    np.testing.assert_allclose(curve.fraction, [1 - share, 1 - share, 1.0, 1.0])  # expected_error = 0.141
+    # AUC: trapezoids over [0, 0.25]
+    area = 0.1 * (1 - share) + 0.1 * 0.5 * ((1 - share) + 1.0) + 0.05 * 1.0
+    assert curve.auc == pytest.approx(area / 0.25)
+    assert curve.mean_error == pytest.approx(share * expected_error)
+    perfect = mw.error_curve(shape, truth, truth)
+    assert perfect.auc == 1.0 and perfect.fraction.min() == 1.0 and perfect.thresholds.size == 101
+
+
+def test_error_curve_scores_only_known_truth_and_rejects_bad_input():
+    shape = datasets.icosphere(2)
+    n = shape.n_vertices
+    truth = np.arange(n)
+    t = truth.copy()
+    t[:20] = t[100]  # wrong at the first 20 vertices
+    partial = truth.copy()
+    partial[:20] = -1  # and the truth is unknown exactly there
+    known = partial >= 0
+    curve = mw.error_curve(shape, t, partial, mask=known)
+    np.testing.assert_array_equal(curve.vertices, np.flatnonzero(known))
+    assert curve.auc == 1.0  # the wrong vertices are not scored
+    with pytest.raises(
+        ValueError, match=r"the ground truth is -1 \(unknown\) at 20 of 162 source vertices; pass its mask"
+    ):
+        mw.error_curve(shape, t, partial)
+    with pytest.raises(ValueError, match=r"mask must be a boolean array with one entry per source vertex \(162,\)"):
+        mw.error_curve(shape, t, partial, mask=known[:-1])
+    with pytest.raises(ValueError, match=r"threshold 2 \(0.1\) does not exceed threshold 1 \(0.2\)"):
+        mw.error_curve(shape, t, truth, thresholds=[0.0, 0.2, 0.1])
+    with pytest.raises(ValueError, match="at least 2 values"):
+        mw.error_curve(shape, t, truth, thresholds=[0.1])
+    with pytest.raises(ValueError, match="non-negative"):
+        mw.error_curve(shape, t, truth, thresholds=[-0.1, 0.1])
+    with pytest.raises(ValueError, match="mask is False everywhere"):
+        mw.error_curve(shape, t, truth, mask=np.zeros(n, bool))
+    with pytest.raises(ValueError, match="the ground truth has shape"):
+        mw.error_curve(shape, t, truth[:-1])
+
+
+def test_error_curve_of_a_real_algorithm_map(data):
+    # the data README: the WKS maps' mean errors are 0.02-0.08 sqrt(area) at the .vts landmarks
+    folder = data / "tosca5k"
+    source, target = mw.load_shape(folder / "cat0.off"), mw.load_shape(folder / "cat1.off")
+    t = mw.load_map(folder / "maps" / "wks_direct" / "cat0_cat1.map", base=1, n_target=target.n_vertices)
+    with pytest.warns(mw.MapWarning, match="more than once"):
+        truth, known = mw.map_from_vts(
+            folder / "corres" / "cat0.vts", folder / "corres" / "cat1.vts", source.n_vertices
+        )
+    curve = mw.error_curve(target, t, truth, mask=known)
+    assert curve.vertices.size == known.sum()
+    assert 0.02 <= curve.mean_error <= 0.08
+    assert 0.0 < curve.fraction[0] < curve.fraction[-1] <= 1.0 and np.all(np.diff(curve.fraction) >= 0)

@@ -149,3 +149,24 @@ def test_hks_measure_weighs_extremities_more():
     torso = np.all([w < 0.01 for w in limbs.values()], axis=0)
     assert tips.sum() >= 10 and torso.sum() > 50
     assert ratio[tips].mean() > 1.5 * ratio[torso].mean()
+
+
+def test_progress_bar_ends_full(monkeypatch):
+    # a bar left at 301/302 shows red (unfinished) in Jupyter although the solve succeeded
+    import io
+
+    from tqdm.auto import tqdm
+
+    import mapwidget.spectrum as spectrum
+
+    bars = []
+
+    def recording_bar(total, desc, progress=None, unit="step"):
+        bars.append(tqdm(total=total, desc=desc, unit=unit, file=io.StringIO(), leave=True))
+        return bars[-1]
+
+    monkeypatch.setattr(spectrum, "progress_bar", recording_bar)
+    shape = datasets.icosphere(5)  # 10,242 vertices: k = 150 is solved by slicing
+    basis = mw.laplace_basis(shape, 150, cache=False)
+    assert basis.solver == "slicing"
+    assert [(b.n, b.total) for b in bars] == [(152, 152)]

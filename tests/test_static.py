@@ -40,3 +40,23 @@ def test_plot_analysis_writes_a_png(tmp_path):
     mw.plot_analysis(a, index=-1, path=tmp_path / "f.png")
     assert (tmp_path / "f.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     plt.close("all")
+
+
+def test_plot_error_curves_draws_each_map_with_its_auc(tmp_path):
+    shape = datasets.icosphere(2)
+    truth = np.arange(shape.n_vertices)
+    worse = truth.copy()
+    worse[:40] = truth[100]
+    curves = {"exact": mw.error_curve(shape, truth, truth), "collapsed": mw.error_curve(shape, worse, truth)}
+    fig = mw.plot_error_curves(curves, title="icosphere", path=tmp_path / "e.png")
+    (ax,) = fig.axes
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert labels == [f"exact (AUC {curves['exact'].auc:.3f})", f"collapsed (AUC {curves['collapsed'].auc:.3f})"]
+    np.testing.assert_allclose(ax.get_lines()[1].get_ydata(), 100 * curves["collapsed"].fraction)
+    assert curves["collapsed"].auc < curves["exact"].auc == 1.0
+    assert (tmp_path / "e.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(TypeError, match="not an ErrorCurve"):
+        mw.plot_error_curves({"raw": curves["exact"].errors})
+    with pytest.raises(ValueError, match="at least one"):
+        mw.plot_error_curves({})
+    plt.close("all")

@@ -6,7 +6,7 @@ No browser is needed, so these serve paper figures, READMEs and CI.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike
 
 from ..analysis import MapAnalysis
 from ..geometry import face_normals
+from ..metrics import ErrorCurve
 from ..shape import Shape
 from .colors import DEFAULT_CMAP, shared_range, to_rgb
 
@@ -21,7 +22,7 @@ if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["plot_analysis", "plot_shapes", "plot_singular_values", "draw_shape"]
+__all__ = ["plot_analysis", "plot_shapes", "plot_error_curves", "plot_singular_values", "draw_shape"]
 
 
 def _light(v, f):
@@ -195,6 +196,60 @@ def plot_shapes(
     if colorbar and shared:
         sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(*common))
         fig.colorbar(sm, ax=axes, orientation="horizontal", fraction=0.04, pad=0.02, shrink=0.5, label="shared scale")
+    if path is not None:
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    return fig
+
+
+def plot_error_curves(
+    curves: Mapping[str, ErrorCurve],
+    *,
+    ax: Axes | None = None,
+    title: str | None = None,
+    path: str | os.PathLike | None = None,
+    dpi: int = 110,
+) -> Figure:
+    """Cumulative error curves of several maps on one axis, as papers plot them.
+
+    Parameters
+    ----------
+    curves : mapping of str to ErrorCurve
+        One labelled curve per map (:func:`mapwidget.error_curve`); the legend
+        gives each map's area under the curve.
+    ax : matplotlib Axes, optional
+        Draw there; default a new figure.
+    title : str, optional
+    path : str, optional
+        Save the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    curves = dict(curves)
+    if not curves:
+        raise ValueError("plot_error_curves needs at least one {name: ErrorCurve} entry")
+    for name, curve in curves.items():
+        if not isinstance(curve, ErrorCurve):
+            raise TypeError(
+                f"curve {name!r} is a {type(curve).__name__}, not an ErrorCurve (make it with mapwidget.error_curve)"
+            )
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(5.5, 4.0))
+    else:
+        fig = ax.figure
+    for name, curve in curves.items():
+        ax.plot(curve.thresholds, 100 * curve.fraction, lw=1.8, label=f"{name} (AUC {curve.auc:.3f})")
+    ax.set_xlabel("geodesic error / √area")
+    ax.set_ylabel("% of points within the error")
+    ax.set_ylim(0, 100)
+    ax.set_xlim(min(c.thresholds[0] for c in curves.values()), max(c.thresholds[-1] for c in curves.values()))
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8, frameon=False)
+    if title:
+        ax.set_title(title, fontsize=10)
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return fig
