@@ -44,7 +44,10 @@ def full_rebuild_curve(analysis, n_samples, seed):
     """The previous algorithm: whole maps rebuilt, then the sample's errors averaged."""
     idx = truth_vertices(analysis.target, analysis.map, analysis.source.n_vertices, None, n_samples, seed)
     maps = [analysis.reconstruct_map(r, basis=b) for b in ("singular", "laplace") for r in RANKS]
-    return errors_at(analysis.target, maps, analysis.map, idx).mean(axis=1) / analysis.target.mean_edge_length
+    return (
+        errors_at(analysis.target, [m[idx] for m in maps], analysis.map[idx]).mean(axis=1)
+        / analysis.target.mean_edge_length
+    )
 
 
 def main():

@@ -10,9 +10,9 @@ import json
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
-from joblib import Parallel, delayed, effective_n_jobs
 from numpy.typing import ArrayLike
 
 from .fmap import functional_map, pullback, spectral_to_pointwise
@@ -20,7 +20,7 @@ from .io import ShapeLike, as_shape
 from .measures import DEFAULT_HKS_TIME, MeasureLike
 from .metrics import area_distortion, distance_unit, errors_at, orthogonality_error, truth_vertices
 from .shape import Shape, check_map
-from .solvers import blas_threads_per_job, limited_blas, sign_flips
+from .solvers import parallel_calls, sign_flips
 from .spectrum import LaplaceBasis, laplace_basis
 
 __all__ = [
@@ -516,21 +516,11 @@ def reconstruction_error(
     if ranks is None:
         ranks = [r for r in DEFAULT_RANKS if r <= k] + [k]
     ranks = np.asarray(sorted(set(int(r) for r in ranks)))
-    for r in ranks:
-        analysis._check_r(r)
     bases = [basis] if isinstance(basis, str) else list(basis)
-    for name in bases:
-        if name not in ("singular", "laplace"):
-            raise ValueError(f"basis must be 'singular' or 'laplace' (or a sequence of them), got {name!r}")
-    n_source = analysis.source.n_vertices
-    idx = truth_vertices(analysis.target, analysis.map, n_source, None, n_samples, seed)
-    rebuilt = []
-    for name in bases:
-        for r in ranks:
-            full = np.zeros(n_source, dtype=np.int64)
-            full[idx] = analysis.reconstruct_map(int(r), basis=name, vertices=idx)
-            rebuilt.append(full)
-    errors = errors_at(analysis.target, rebuilt, analysis.map, idx).mean(axis=1) / distance_unit(analysis.target, units)
+    idx = truth_vertices(analysis.target, analysis.map, analysis.source.n_vertices, None, n_samples, seed)
+    # reconstruct_map checks each rank and basis name
+    rebuilt = [analysis.reconstruct_map(int(r), basis=name, vertices=idx) for name in bases for r in ranks]
+    errors = errors_at(analysis.target, rebuilt, analysis.map[idx]).mean(axis=1) / distance_unit(analysis.target, units)
     errors = errors.reshape(len(bases), ranks.size)
     return ranks, errors[0] if isinstance(basis, str) else errors
 
@@ -597,11 +587,6 @@ class CollectionAnalysis:
         return f"CollectionAnalysis({self.n_maps} maps -> {self.target.name or 'target'}, k={self.k}, s in [{s[-1]:.3g}, {s[0]:.3g}])"
 
 
-def _basis_job(shape, k, measure, opts, threads):
-    with limited_blas(threads):
-        return laplace_basis(shape, k, measure, **opts)
-
-
 def analyze_collection(
     sources: Sequence[ShapeLike],
     target: ShapeLike,
@@ -649,8 +634,7 @@ def analyze_collection(
     opts = dict(normalize=normalize, hks_time=hks_time, solver=solver, cache=cache, progress=progress)
     tb = laplace_basis(target, k, mt, **opts)
     ks = [max(k, default_k_source(k, s.n_vertices)) if k_source is None else int(k_source) for s in sources]
-    threads = None if n_jobs in (None, 1) else blas_threads_per_job(effective_n_jobs(n_jobs))
-    bases = Parallel(n_jobs=n_jobs)(delayed(_basis_job)(s, kk, ms, opts, threads) for s, kk in zip(sources, ks))
+    bases = parallel_calls(partial(laplace_basis, **opts), [(s, kk, ms) for s, kk in zip(sources, ks)], n_jobs)
     labels = (_measure_label(ms), _measure_label(mt))
     analyses = [
         MapAnalysis(s, target, t, b, tb, k=k, measure=labels, _checked=True) for s, t, b in zip(sources, maps, bases)

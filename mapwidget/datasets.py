@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import trimesh
 from numpy.typing import ArrayLike
 
 from .io import ShapeLike, as_shape
@@ -80,6 +79,8 @@ class DemoData:
 
 def icosphere(subdivisions: int = 3, radius: float = 1.0, name: str = "sphere") -> Shape:
     """Unit icosphere (trimesh), as a Shape."""
+    import trimesh  # on first use: ~0.5 s to import, and the command line imports this module
+
     m = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
     return Shape(m.vertices, m.faces, name=name)
 

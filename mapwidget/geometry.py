@@ -66,9 +66,7 @@ def face_areas(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:
 
 def face_normals(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:
     """(n_faces, 3) ndarray: unit normals (right-hand rule); zero for zero-area faces."""
-    n = face_cross(vertices, faces)
-    length = np.linalg.norm(n, axis=1, keepdims=True)
-    return n / np.where(length > 0, length, 1.0)
+    return _unit_rows(face_cross(vertices, faces))
 
 
 def vertex_normals(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:
@@ -78,6 +76,11 @@ def vertex_normals(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:
     n = np.zeros_like(v)
     for c in range(3):
         np.add.at(n, f[:, c], fn)
+    return _unit_rows(n)
+
+
+def _unit_rows(n):
+    """Each row scaled to unit length; zero rows stay zero."""
     length = np.linalg.norm(n, axis=1, keepdims=True)
     return n / np.where(length > 0, length, 1.0)
 

@@ -445,11 +445,11 @@ def map_from_vts(
         raise ValueError(f"source .vts indices must lie in 1..{n_source} (1-based), found {a.min()}..{a.max()}")
     # a source vertex named in several rows keeps its first row
     _, first = np.unique(a, return_index=True)
+    t = np.full(n_source, -1, dtype=np.int64)
+    t[a[first] - 1] = b[first] - 1
     if first.size < a.size:
         dropped = np.setdiff1d(np.arange(a.size), first)
-        kept_target = np.full(n_source + 1, -1, dtype=np.int64)
-        kept_target[a[first]] = b[first]
-        conflicting = int(np.count_nonzero(kept_target[a[dropped]] != b[dropped]))
+        conflicting = int(np.count_nonzero(t[a[dropped] - 1] != b[dropped] - 1))
         warnings.warn(
             f"the source .vts names {_count(dropped.size, 'vertex', 'vertices')} more than once "
             f"({a.size} rows, {first.size} distinct vertices); the first row of each was kept, and "
@@ -457,9 +457,6 @@ def map_from_vts(
             MapWarning,
             stacklevel=2,
         )
-    first = np.sort(first)
-    t = np.full(n_source, -1, dtype=np.int64)
-    t[a[first] - 1] = b[first] - 1
     mask = t >= 0
     if source is not None:
         source = as_shape(source, "source")

@@ -158,7 +158,7 @@ def geodesic_error(
     n_source = len(np.asarray(t))
     t = check_map(t, n_source, target.n_vertices, warn_coverage=False)
     idx = truth_vertices(target, t_true, n_source, mask, n_samples, seed)
-    return errors_at(target, [t], t_true, idx)[0] / distance_unit(target, units), idx
+    return errors_at(target, [t[idx]], np.asarray(t_true)[idx])[0] / distance_unit(target, units), idx
 
 
 def truth_vertices(target, t_true, n_source, mask, n_samples, seed):
@@ -194,22 +194,29 @@ def truth_vertices(target, t_true, n_source, mask, n_samples, seed):
     return idx
 
 
-def errors_at(target, maps, t_true, idx):
-    """(len(maps), idx.size) graph distances from ``t_true[idx]`` to each map's ``t[idx]``.
+def errors_at(target, images, true_images):
+    """(len(images), m) graph distances on ``target`` from each true image to each map's image.
+
+    Parameters
+    ----------
+    images : sequence of (m,) int arrays
+        Each map's images of the m scored points.
+    true_images : (m,) int array
+        Their true images.
 
     The distance rows from the true images are computed once and shared by all
     maps, which is what makes a reconstruction curve cheap.
     """
-    truth = np.asarray(t_true)[idx].astype(np.int64)
+    truth = np.asarray(true_images, dtype=np.int64)
     uniq, inverse = np.unique(truth, return_inverse=True)
-    errors = np.empty((len(maps), idx.size))
+    errors = np.empty((len(images), truth.size))
     # rows of the distance matrix, in chunks to bound memory on large meshes
     chunk = max(1, int(2e7 // target.n_vertices))
     for start in range(0, uniq.size, chunk):
         rows = geodesic_distances(target, uniq[start : start + chunk])
         sel = (inverse >= start) & (inverse < start + chunk)
-        for m, t in enumerate(maps):
-            errors[m, sel] = rows[inverse[sel] - start, np.asarray(t)[idx[sel]]]
+        for m, image in enumerate(images):
+            errors[m, sel] = rows[inverse[sel] - start, np.asarray(image)[sel]]
     return errors
 
 

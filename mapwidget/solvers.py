@@ -34,7 +34,7 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
-from joblib import Parallel, delayed
+from joblib import Parallel, delayed, effective_n_jobs
 from threadpoolctl import threadpool_limits
 
 __all__ = [
@@ -231,17 +231,9 @@ class _Band:
         return (self.vals.size - 1) / max(self.vals[-1] - self.vals[0], 1e-300)
 
 
-def _band_job(W, mass, band, sigma, threads=None):
-    with limited_blas(threads):
-        return _eigsh_band(W, mass, band, sigma)
-
-
 def _solve_bands(W, mass, band, sigmas, n_jobs, scale):
-    if len(sigmas) == 1 or n_jobs == 1:
-        out = [_band_job(W, mass, band, s) for s in sigmas]
-    else:
-        threads = blas_threads_per_job(n_jobs)
-        out = Parallel(n_jobs=n_jobs)(delayed(_band_job)(W, mass, band, s, threads) for s in sigmas)
+    calls = [(W, mass, band, s) for s in sigmas]
+    out = parallel_calls(_eigsh_band, calls, 1 if len(sigmas) == 1 else n_jobs)
     return [_Band(v, x, s, b, scale) for v, x, s, b in out]
 
 
@@ -269,6 +261,26 @@ def limited_blas(threads):
         return
     with threadpool_limits(limits=int(threads), user_api="blas"):
         yield
+
+
+def _call_with_blas_threads(fn, threads, args):
+    with limited_blas(threads):
+        return fn(*args)
+
+
+def parallel_calls(fn, calls, n_jobs):
+    """``[fn(*args) for args in calls]``, run by joblib with the cores shared out.
+
+    ``n_jobs=1`` runs the calls here, with BLAS as it is. Otherwise joblib runs
+    them (in whatever backend is configured, Dask included), each under
+    :func:`blas_threads_per_job` threads when more than one job runs at once.
+    """
+    calls = list(calls)
+    if n_jobs == 1:
+        return [_call_with_blas_threads(fn, None, args) for args in calls]
+    jobs = effective_n_jobs(n_jobs)
+    threads = blas_threads_per_job(jobs) if jobs > 1 else None
+    return Parallel(n_jobs=n_jobs)(delayed(_call_with_blas_threads)(fn, threads, args) for args in calls)
 
 
 def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):

@@ -101,7 +101,7 @@ def laplace_basis(
         Number of eigenpairs (the smallest).
     measure : {"area", "barycentric", "hks"} or (n_vertices,) array_like
         A name from :data:`mapwidget.measures.MEASURES` or one positive value
-        per vertex (see :func:`mapwidget.measures.vertex_measure`).
+        per vertex (see :func:`vertex_measure`).
     normalize : bool
         Scale the measure to total mass 1 (default).
     hks_time : float
@@ -202,7 +202,7 @@ def hks(
     """
     shape = as_shape(shape)
     basis = laplace_basis(
-        shape, min(int(k), _max_pairs(shape, solver)), "area", solver=solver, cache=cache, progress=progress
+        shape, _capped_pairs(shape, int(k), solver), "area", solver=solver, cache=cache, progress=progress
     )
     return heat_kernel_signature(basis.eigenvalues, basis.eigenvectors, time)
 
@@ -211,9 +211,10 @@ def _is_name(measure, name):
     return isinstance(measure, str) and measure == name
 
 
-def _max_pairs(shape, solver):
+def _capped_pairs(shape, k, solver):
+    """``k``, or the most pairs the solver can return for this mesh if fewer."""
     n_solve = shape.solve_layout.vertices.shape[0]
-    return max_k(n_solve, resolve_solver(n_solve, HKS_K, solver))
+    return min(k, max_k(n_solve, resolve_solver(n_solve, k, solver)))
 
 
 def _solve_basis(shape, k, mu, *, solver, cache, progress):
