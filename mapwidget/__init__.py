@@ -18,6 +18,7 @@ from .analysis import (
     analyze_map,
     reconstruction_error,
 )
+from .diagnosis import MapDiagnosis, Region, diagnose_map
 from .exceptions import MapWarning, MeshWarning
 from .fmap import functional_map, pullback
 from .io import as_shape, load_map, load_shape, load_vts, map_from_vts, save_map
@@ -37,7 +38,7 @@ from .spectrum import LaplaceBasis, hks, laplace_basis, vertex_measure
 
 __version__ = "0.2.0.dev0"
 
-_VIZ = {"MapInspector", "CollectionInspector", "plot_analysis", "plot_shapes", "plot_error_curves"}
+_VIZ = {"MapInspector", "CollectionInspector", "plot_analysis", "plot_shapes", "plot_error_curves", "plot_diagnosis"}
 
 
 def __getattr__(name):
@@ -82,9 +83,13 @@ __all__ = [
     "support_area",
     "error_curve",
     "ErrorCurve",
+    "diagnose_map",
+    "MapDiagnosis",
+    "Region",
     "MapInspector",
     "CollectionInspector",
     "plot_analysis",
     "plot_shapes",
     "plot_error_curves",
+    "plot_diagnosis",
 ]

@@ -32,9 +32,17 @@ __all__ = [
     "reconstruction_error",
     "default_k_source",
     "compute_bases",
+    "OPERATORS",
 ]
 
 _FORMAT = "mapwidget.MapAnalysis/1"
+
+#: What the singular values compare, per ``operator`` of :func:`analyze_map`.
+OPERATORS = {
+    "area": "∫_M (w∘T)² dμ_M / ∫_N w² dμ_N: the paper's area (measure) analysis; s² of C = Φ_Mᵀ F_M Φ_N[T]",
+    "conformal": "E_M(w∘T) / E_N(w), Dirichlet energies: the conformal shape difference (Rustamov et al. 2013), "
+    "which marks angle distortion; the constant function is skipped",
+}
 
 
 def default_k_source(k: int, n_vertices: int) -> int:
@@ -130,8 +138,15 @@ class MapAnalysis:
         At least ``k`` functions on N (:meth:`at_scale` can use all of them).
     C : (k_source, k) ndarray
     singular_values : (k,) ndarray, descending
-    U : (k_source, k) ndarray, left singular vectors
+    U : (k_source, k) ndarray
+        Left singular vectors; in general ``C V / s`` (for ``operator="conformal"``
+        not orthonormal), so that ``Φ_M U_i`` is the smooth counterpart of ``w_i ∘ T``
+        divided by ``s_i``.
     V : (k, k) ndarray, right singular vectors (columns)
+        Coefficients of the target functions; ``(k + 1, k)`` for the conformal
+        operator, whose functions skip the constant one.
+    operator : {"area", "conformal"}
+        What the singular values compare; see :data:`OPERATORS`.
     target_functions : (n_target, k) ndarray
         Column i is ``w_i = Φ_N V_i``.
     source_functions : (n_source, k) ndarray
@@ -149,6 +164,7 @@ class MapAnalysis:
         target_basis: LaplaceBasis,
         k: int | None = None,
         measure: tuple[str, str] = ("area", "area"),
+        operator: str = "area",
         _svd=None,
         _C_full=None,
         _checked=False,
@@ -172,20 +188,49 @@ class MapAnalysis:
                 "the truncation; raise k_source"
             )
         self.measure = tuple(measure)
+        if operator not in OPERATORS:
+            raise ValueError(f"operator must be one of {sorted(OPERATORS)}, got {operator!r}")
+        self.operator = operator
+        if operator == "conformal" and self.k + 1 > target_basis.k:
+            raise ValueError(
+                f"the conformal operator at k={self.k} needs k + 1 = {self.k + 1} target functions (the constant "
+                f"one has no Dirichlet energy and is skipped), but the target basis has {target_basis.k}"
+            )
         self._C_full = functional_map(source_basis, target_basis, self.map) if _C_full is None else _C_full
         self.C = self._C_full[:, : self.k]
         if _svd is None:
-            U, s, Vt = np.linalg.svd(self.C, full_matrices=False)
-            V = Vt.T
+            U, s, V = self._area_svd() if operator == "area" else self._conformal_svd()
             # Deterministic signs: each target function's largest-magnitude value positive.
-            signs = sign_flips(target_basis.eigenvectors[:, : self.k] @ V)
+            signs = sign_flips(target_basis.eigenvectors[:, : V.shape[0]] @ V)
             _svd = (U * signs, s, V * signs)
         self.U, self.singular_values, self.V = _svd
+
+    def _area_svd(self):
+        U, s, Vt = np.linalg.svd(self.C, full_matrices=False)
+        return U, s, Vt.T
+
+    def _conformal_svd(self):
+        # Rustamov et al. 2013: the conformal shape difference compares Dirichlet
+        # energies, E_M(w∘T) / E_N(w). With w = Φ_N[:, 1:k+1] Λ^(-1/2) v (unit
+        # energy) this is an SVD of Λ_M^(1/2) C Λ_N^(-1/2) over non-constant functions.
+        lam_n = self.target_basis.eigenvalues[1 : self.k + 1]
+        lam_m = np.maximum(self.source_basis.eigenvalues, 0.0)
+        if lam_n[0] <= 1e-10 * max(lam_n[-1], 1e-300):
+            raise ValueError(
+                "the conformal operator needs a connected target: its second eigenvalue is 0, "
+                "so a non-constant function has no Dirichlet energy"
+            )
+        scaled = np.sqrt(lam_m)[:, None] * self._C_full[:, 1 : self.k + 1] / np.sqrt(lam_n)[None, :]
+        _, s, Vt = np.linalg.svd(scaled, full_matrices=False)
+        V = np.zeros((self.k + 1, self.k))
+        V[1:] = Vt.T / np.sqrt(lam_n)[:, None]
+        U = (self._C_full[:, : self.k + 1] @ V) / np.where(s > 0, s, 1.0)
+        return U, s, V
 
     # -- functions -----------------------------------------------------------
     @property
     def target_functions(self) -> np.ndarray:
-        return self.target_basis.eigenvectors[:, : self.k] @ self.V
+        return self.target_basis.eigenvectors[:, : self.V.shape[0]] @ self.V
 
     @property
     def source_functions(self) -> np.ndarray:
@@ -212,7 +257,7 @@ class MapAnalysis:
         if np.any((idx < -self.k) | (idx >= self.k)):
             raise ValueError(f"indices must lie in -{self.k}..{self.k - 1} (k={self.k}), got {indices!r}")
         idx = idx % self.k
-        w = self.target_basis.eigenvectors[:, : self.k] @ self.V[:, idx]
+        w = self.target_basis.eigenvectors[:, : self.V.shape[0]] @ self.V[:, idx]
         return Indicators(idx, self.singular_values[idx], w, pullback(w, self.map))
 
     def _check_r(self, r: int) -> int:
@@ -230,11 +275,16 @@ class MapAnalysis:
         return self.indicators(np.arange(self.k - 1, self.k - 1 - r, -1))
 
     # -- scale -----------------------------------------------------------------
+    @property
+    def max_k(self) -> int:
+        """The largest scale :meth:`at_scale` accepts: the target basis size (minus 1 for the conformal operator)."""
+        return self.target_basis.k - (self.operator == "conformal")
+
     def at_scale(self, k: int) -> MapAnalysis:
-        """The analysis at another scale ``k <= target_basis.k``: only the SVD is redone."""
+        """The analysis at another scale ``k <= max_k``: only the SVD is redone."""
         k = int(k)
-        if not 1 <= k <= self.target_basis.k:
-            raise ValueError(f"k must be between 1 and {self.target_basis.k} (the target basis size), got {k}")
+        if not 1 <= k <= self.max_k:
+            raise ValueError(f"k must be between 1 and {self.max_k} (set by the target basis size), got {k}")
         return MapAnalysis(
             self.source,
             self.target,
@@ -243,6 +293,7 @@ class MapAnalysis:
             self.target_basis,
             k=k,
             measure=self.measure,
+            operator=self.operator,
             _C_full=self._C_full,
             _checked=True,
         )
@@ -277,6 +328,8 @@ class MapAnalysis:
             constant function at ``basis="laplace", r=1`` ties them all), the
             lowest index.
         """
+        if self.operator != "area":
+            raise ValueError("reconstruct_map needs the area operator (the functional map's own SVD)")
         r = self.k if r is None else self._check_r(r)
         phi_n = self.target_basis.eigenvectors[:, : self.k]
         phi_m = self.source_basis.eigenvectors
@@ -313,7 +366,8 @@ class MapAnalysis:
         name = lambda sh: sh.name or f"{sh.n_vertices} vertices"
         return (
             f"MapAnalysis({name(self.source)} -> {name(self.target)}, k={self.k}, "
-            f"k_source={self.k_source}, s in [{s[-1]:.3g}, {s[0]:.3g}])"
+            f"k_source={self.k_source}, {'' if self.operator == 'area' else self.operator + ', '}"
+            f"s in [{s[-1]:.3g}, {s[0]:.3g}])"
         )
 
     # -- persistence -----------------------------------------------------------
@@ -323,6 +377,7 @@ class MapAnalysis:
             "format": _FORMAT,
             "k": self.k,
             "measure": list(self.measure),
+            "operator": self.operator,
             "source_name": self.source.name,
             "target_name": self.target.name,
             "source_solver": self.source_basis.solver,
@@ -370,6 +425,7 @@ class MapAnalysis:
             tb,
             k=meta["k"],
             measure=tuple(meta["measure"]),
+            operator=meta.get("operator", "area"),
             _svd=(a["U"], a["singular_values"], a["V"]),
             _C_full=a["C_full"],
         )
@@ -383,6 +439,7 @@ def analyze_map(
     *,
     k_source: int | None = None,
     measure: MeasureLike = "area",
+    operator: str = "area",
     normalize: bool = True,
     hks_time: float = DEFAULT_HKS_TIME,
     solver: str = "auto",
@@ -408,6 +465,13 @@ def analyze_map(
         default, ``"barycentric"``, ``"hks"``) or a positive per-vertex array;
         a tuple ``(source_measure, target_measure)`` gives different measures
         on the two shapes.
+    operator : {"area", "conformal"}
+        ``"area"`` (default): the paper's analysis of ``C``, singular values
+        compare L² norms under the measure. ``"conformal"``: the conformal shape
+        difference of Rustamov et al. 2013, singular values compare Dirichlet
+        energies, so its leading functions mark where the map distorts angles
+        (a conformal map scores 1 everywhere however it changes area). See
+        :data:`OPERATORS`.
     normalize : bool
         Scale each measure to total mass 1 (default).
     hks_time : float
@@ -426,12 +490,14 @@ def analyze_map(
     source = as_shape(source, "source")
     target = as_shape(target, "target")
     t = check_map(t, source.n_vertices, target.n_vertices)
-    k = _check_k(k, target)
+    if operator not in OPERATORS:
+        raise ValueError(f"operator must be one of {sorted(OPERATORS)}, got {operator!r}")
+    k = _check_k(k, target, extra=int(operator == "conformal"))
     k_source = max(k, default_k_source(k, source.n_vertices)) if k_source is None else int(k_source)
     sb, tb = compute_bases(
         source,
         target,
-        k,
+        k + (operator == "conformal"),
         k_source,
         measure,
         normalize=normalize,
@@ -441,16 +507,26 @@ def analyze_map(
         progress=progress,
     )
     ms, mt = _split_measure(measure)
-    return MapAnalysis(source, target, t, sb, tb, k=k, measure=(_measure_label(ms), _measure_label(mt)), _checked=True)
+    return MapAnalysis(
+        source,
+        target,
+        t,
+        sb,
+        tb,
+        k=k,
+        measure=(_measure_label(ms), _measure_label(mt)),
+        operator=operator,
+        _checked=True,
+    )
 
 
-def _check_k(k, target):
+def _check_k(k, target, extra=0):
     k = int(k)
     if k < 1:
         raise ValueError(f"k must be a positive integer, got {k}")
-    if k >= target.n_vertices:
+    if k + extra >= target.n_vertices:
         raise ValueError(
-            f"k={k} but the target has only {target.n_vertices} vertices; use k <= {target.n_vertices - 1}"
+            f"k={k} but the target has only {target.n_vertices} vertices; use k <= {target.n_vertices - 1 - extra}"
         )
     return k
 

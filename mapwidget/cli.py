@@ -1,4 +1,4 @@
-"""Command line: ``mapwidget demo`` and ``mapwidget analyze SOURCE TARGET MAP``.
+"""Command line: ``mapwidget demo``, ``mapwidget analyze`` and ``mapwidget diagnose``.
 
 The command is an application on top of the engine; it imports the figure
 code of :mod:`mapwidget.viz` only when ``--output`` asks for a figure, since
@@ -8,6 +8,9 @@ matplotlib is an optional dependency.
 from __future__ import annotations
 
 import argparse
+import base64
+import html
+import io
 import os
 import re
 import sys
@@ -17,9 +20,10 @@ import numpy as np
 
 from . import datasets
 from .analysis import analyze_map
-from .io import load_map, load_shape
+from .diagnosis import diagnose_map, region_summary
+from .io import load_map, load_shape, map_from_vts
 from .measures import MEASURES
-from .metrics import detection_auc
+from .metrics import detection_auc, error_curve
 
 __all__ = ["main", "build_parser"]
 
@@ -28,6 +32,7 @@ examples:
   mapwidget demo --output demo.png
   mapwidget analyze lion.off cat.off lion2cat.txt --k 30 --output lion2cat.png
   mapwidget analyze A.off B.off A_B.map --base 1 --measure hks --save A_B.npz
+  mapwidget diagnose A.off B.off A_B.map --base 1 --truth A.vts B.vts --output report.html
 """
 
 # the engine's messages name its parameters (base=1); on the command line the
@@ -166,6 +171,95 @@ def _analyze(args):
     return 0
 
 
+def _check_report_path(path):
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix not in (".png", ".html"):
+        raise ValueError(f"--output {path}: a diagnosis report is .png or .html, got {suffix or 'no extension'!r}")
+    _check_figure_path(os.path.splitext(path)[0] + ".png")
+
+
+def _html_report(path, diagnosis, lines, png_bytes):
+    title = html.escape(diagnosis.summary())
+    rows = "".join(
+        f"<tr><td>{i + 1}</td><td>{100 * r.area_fraction:.1f}%</td><td>{r.vertices.size}</td>"
+        f"<td>{r.mean_score:.2f}</td><td>{html.escape(r.dominant)}</td><td>{r.image.size}</td>"
+        f"<td>#{r.indicator + 1} (s = {r.singular_value:.2f})</td></tr>"
+        for i, r in enumerate(diagnosis.regions)
+    )
+    text = html.escape("\n".join(lines))
+    image = base64.b64encode(png_bytes).decode("ascii")
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>mapwidget diagnosis</title>
+<style>body{{font-family:sans-serif;margin:2em;max-width:1400px}}table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:2px 8px;text-align:right}}img{{max-width:100%}}</style></head>
+<body><h1>Map diagnosis</h1><p>{title}</p>
+<img alt="diagnosis figure" src="data:image/png;base64,{image}">
+<h2>Problem regions</h2><table><tr><th>region</th><th>area of M</th><th>vertices</th><th>mean score</th>
+<th>dominant signal</th><th>image vertices on N</th><th>indicator</th></tr>{rows}</table>
+<h2>Report</h2><pre>{text}</pre></body></html>
+"""
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(page)
+
+
+def _diagnose(args):
+    if args.output:
+        _check_report_path(args.output)
+    source = load_shape(args.source)
+    target = load_shape(args.target)
+    t = load_map(args.map, base=args.base, column=args.column, n_target=target.n_vertices)
+    reverse = None
+    if args.reverse:
+        reverse = load_map(args.reverse, base=args.base, n_target=source.n_vertices)
+        if reverse.size != target.n_vertices:
+            raise ValueError(
+                f"--reverse {args.reverse}: has {reverse.size} entries but the target has {target.n_vertices} "
+                "vertices; the reverse map needs one source vertex per target vertex (N -> M)"
+            )
+    truth = None
+    if args.truth:
+        truth = map_from_vts(args.truth[0], args.truth[1], source.n_vertices)
+    d = diagnose_map(source, target, t, reverse=reverse, k=args.k, cache=not args.no_cache, progress=not args.quiet)
+    lines = [d.summary()]
+    lines += region_summary(d, n=args.regions)
+    if not d.regions:
+        lines.append("no problem region (no part of the source scores above the region level)")
+    lines.append(
+        f"orientation: {100 * d.orientation:.1f}% of source triangles reversed"
+        + (f", {100 * d.reverse_orientation:.1f}% of the reverse map's" if d.reverse_orientation is not None else "")
+        + (": the map MIRRORS the shape (flipped)" if d.flipped else ": orientation kept (not flipped)")
+    )
+    if truth is not None:
+        t_true, mask = truth
+        curve = error_curve(target, t, t_true, mask=mask)
+        err = curve.errors
+        idx = np.flatnonzero(mask)
+        lab = err > 0.05
+        auc = detection_auc(d.score[idx], lab) if 0 < lab.sum() < lab.size else float("nan")
+        lines.append(
+            f"ground truth at {idx.size} vertices: mean error {err.mean():.4f} sqrt(area), error-curve area "
+            f"{curve.auc:.3f}; {100 * lab.mean():.0f}% are more than 0.05 off; ROC AUC of the score for them {auc:.3f}"
+        )
+    for line in lines:
+        print(line)
+    if args.output:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from .viz.static import plot_diagnosis
+
+        kwargs = {} if truth is None else {"t_true": truth[0], "mask": truth[1]}
+        fig = plot_diagnosis(d, **kwargs)
+        if args.output.lower().endswith(".png"):
+            fig.savefig(args.output, dpi=110, bbox_inches="tight")
+        else:
+            buf = io.BytesIO()
+            fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+            _html_report(args.output, d, lines, buf.getvalue())
+        print(f"report written to {args.output}")
+    return 0
+
+
 def build_parser():
     fmt = argparse.ArgumentDefaultsHelpFormatter
     p = argparse.ArgumentParser(
@@ -218,6 +312,25 @@ def build_parser():
         "--index", type=int, default=0, help="singular vector shown in the figure (0 = top stretch, -1 = top shrink)"
     )
     a.set_defaults(func=_analyze)
+    g = sub.add_parser(
+        "diagnose",
+        help="where is a map wrong: score, problem regions, orientation",
+        formatter_class=fmt,
+        epilog="example: mapwidget diagnose A.off B.off A_B.map --base 1 --truth A.vts B.vts -o report.html",
+    )
+    g.add_argument("source", help="source mesh M")
+    g.add_argument("target", help="target mesh N")
+    g.add_argument("map", help="map M -> N: one target index per source vertex")
+    g.add_argument("--base", type=int, default=0, choices=(0, 1), help="first index in the map files (1 for Matlab)")
+    g.add_argument("--column", type=int, default=None, help="column of a multi-column map file")
+    g.add_argument("--reverse", help="a map N -> M (same --base): adds the round trip")
+    g.add_argument("--truth", nargs=2, metavar=("VTS_SOURCE", "VTS_TARGET"), help="ground truth as two .vts files")
+    g.add_argument("--k", type=int, default=30, help="scale of the indicator signal")
+    g.add_argument("--regions", type=int, default=5, help="regions printed")
+    g.add_argument("--output", "-o", help="write the report: .png (figure) or .html (figure and tables, one file)")
+    g.add_argument("--no-cache", action="store_true", help="do not read or write the cache")
+    g.add_argument("--quiet", action="store_true", help="no progress bars")
+    g.set_defaults(func=_diagnose)
     return p
 
 

@@ -105,3 +105,87 @@ def test_demo_table_is_aligned():
     # the AUC column starts at one position in every row
     assert len({line.rindex(" ") for line in table}) == 1
     assert all(float(line.split()[-1]) > 0.9 for line in table[1:])
+
+
+# -- mapwidget diagnose ------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def diag_files(tmp_path_factory):
+    """The demo pair with a tricky name, its map, a reverse map and .vts ground truth."""
+    folder = tmp_path_factory.mktemp("diagnose")
+    demo = datasets.demo_pair(subdivisions=3)
+    name = "<img src=x onerror=alert(1)>"
+    demo.source.to_trimesh().export(folder / "m.off")
+    demo.target.to_trimesh().export(folder / "n.off")
+    mw.save_map(folder / "t.txt", demo.map)
+    mw.save_map(folder / "rev.txt", np.arange(demo.target.n_vertices))
+    mw.save_map(folder / "short.txt", np.arange(10))
+    rows = np.arange(1, demo.source.n_vertices + 1)
+    np.savetxt(folder / "m.vts", rows, fmt="%d")
+    np.savetxt(folder / "n.vts", rows, fmt="%d")  # identity is the truth
+    np.savetxt(folder / "n_short.vts", rows[:-3], fmt="%d")
+    return folder, demo, name
+
+
+def test_diagnose_prints_regions_orientation_and_truth(diag_files):
+    folder, demo, _ = diag_files
+    done = _run(
+        "diagnose", "m.off", "n.off", "t.txt", "--truth", "m.vts", "n.vts", "--quiet", "-o", "r.html", cwd=folder
+    )
+    assert done.returncode == 0, done.stderr
+    out = done.stdout
+    assert "region 1:" in out and "-> " in out
+    assert "orientation: " in out and "orientation kept (not flipped)" in out
+    # the truth line: the planted patch is the only wrong part, so the score finds it
+    line = next(x for x in out.splitlines() if x.startswith("ground truth at"))
+    auc = float(line.rsplit(" ", 1)[1])
+    assert auc > 0.9, line
+    page = (folder / "r.html").read_text()
+    assert page.startswith("<!DOCTYPE html>") and "data:image/png;base64," in page
+    assert "<h2>Problem regions</h2>" in page and page.count("<tr><td>") >= 1
+
+
+def test_diagnose_png_and_mirror_verdict(diag_files, tmp_path):
+    folder, demo, _ = diag_files
+    v = demo.source.vertices
+    mirror = mw.nearest.nearest_neighbors(v, v * np.array([1, 1, -1]))
+    mw.save_map(tmp_path / "mirror.txt", mirror)
+    done = _run(
+        "diagnose", folder / "m.off", folder / "m.off", tmp_path / "mirror.txt", "--quiet", "-o", tmp_path / "r.png"
+    )
+    assert done.returncode == 0, done.stderr
+    assert "MIRRORS the shape (flipped)" in done.stdout
+    assert (tmp_path / "r.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_diagnose_bad_input_is_one_line(diag_files):
+    folder, _, _ = diag_files
+    cases = [
+        (["-o", "r.pdf"], "a diagnosis report is .png or .html"),
+        (["--reverse", "short.txt"], "--reverse short.txt: has 10 entries but the target has"),
+        (["--truth", "m.vts", "n_short.vts"], "the .vts files have"),
+    ]
+    for extra, message in cases:
+        done = _run("diagnose", "m.off", "n.off", "t.txt", "--quiet", *extra, cwd=folder)
+        assert done.returncode == 2, (extra, done.stdout)
+        assert message in done.stderr, done.stderr
+        assert "Traceback" not in done.stderr
+        assert len([x for x in done.stderr.splitlines() if x.startswith("mapwidget: error")]) == 1
+
+
+def test_diagnose_reverse_adds_round_trip(diag_files):
+    folder, _, _ = diag_files
+    done = _run("diagnose", "m.off", "n.off", "t.txt", "--reverse", "rev.txt", "--quiet", cwd=folder)
+    assert done.returncode == 0, done.stderr
+    assert "of the reverse map's" in done.stdout
+
+
+def test_diagnose_report_shows_file_names_as_text(diag_files):
+    import shutil
+
+    folder, _, name = diag_files
+    shutil.copy(folder / "m.off", folder / f"{name}.off")
+    done = _run("diagnose", f"{name}.off", "n.off", "t.txt", "--quiet", "-o", "named.html", cwd=folder)
+    assert done.returncode == 0, done.stderr
+    page = (folder / "named.html").read_text()
+    assert "&lt;img src=x onerror=alert(1)&gt;" in page
+    assert "<img src=x" not in page

@@ -208,3 +208,44 @@ def test_camera_looks_at_the_shape():
     np.testing.assert_allclose(forward, -pos / np.linalg.norm(pos), atol=1e-12)
     up = Rotation.from_quat(q).apply([0.0, 1.0, 0.0])
     assert up[1] > 0.9  # upright
+
+
+def test_diagnosis_views(demo):
+    d, _ = demo
+    truth = np.arange(d.source.n_vertices)
+    ins = mw.MapInspector(d.source, d.target, d.map, k=20, k_max=40, t_true=truth)
+    assert list(ins.view.options) == ["indicators", "regions", "score", "error"]
+    ins.view.value = "regions"
+    assert ins.status.value == ""
+    diag = ins.diagnosis
+    assert diag is not None and len(diag.regions) >= 1
+    colours = ins.source_view.colors.array
+    first = diag.regions[0].vertices
+    # region 1 vertices carry the first palette colour, outside vertices grey
+    expected = (mw.viz.colors.REGION_PALETTE[0] * 255).round()
+    assert np.abs(colours[first].astype(float) - expected).max() <= 1
+    assert "region 1:" in ins.readout.value and "triangles reversed" in ins.readout.value
+    ins.view.value = "score"
+    assert ins.colorbar.layout.visibility == "visible" and "score" in ins.colorbar_label.value
+    ins.view.value = "error"
+    assert "true geodesic error" in ins.colorbar_label.value
+    ins.view.value = "indicators"
+    assert "w<sub>" in ins.colorbar_label.value
+
+
+def test_operator_menu_switches_to_the_conformal_analysis(demo):
+    d, _ = demo
+    ins = mw.MapInspector(d.source, d.target, d.map, k=20, k_max=40)
+    ins.operator_menu.value = "conformal"
+    assert ins.status.value == ""
+    assert ins.analysis.operator == "conformal" and ins.analysis.k == 20
+    assert ins.k_slider.max == ins._full.max_k
+    ins.operator_menu.value = "area"
+    assert ins.analysis.operator == "area"
+
+
+def test_inspector_rejects_a_diagnosis_of_another_map(demo):
+    d, _ = demo
+    other = mw.diagnose_map(d.source, d.target, np.arange(d.source.n_vertices))
+    with pytest.raises(ValueError, match="diagnosis was made for another map"):
+        mw.MapInspector(d.source, d.target, d.map, k=10, k_max=20, diagnosis=other)

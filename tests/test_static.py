@@ -9,6 +9,7 @@ import pytest
 import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.viz.colors import shared_range
+from mapwidget.viz.static import plot_diagnosis
 
 
 def _colorbar_ranges(fig):
@@ -60,3 +61,19 @@ def test_plot_error_curves_draws_each_map_with_its_auc(tmp_path):
     with pytest.raises(ValueError, match="at least one"):
         mw.plot_error_curves({})
     plt.close("all")
+
+
+def test_plot_diagnosis_with_and_without_truth(tmp_path):
+    demo = datasets.demo_pair(subdivisions=3)
+    d = mw.diagnose_map(demo.source, demo.target, demo.map)
+    fig = plot_diagnosis(d, path=tmp_path / "d.png")
+    assert (tmp_path / "d.png").stat().st_size > 10_000
+    assert sum(ax.name == "3d" for ax in fig.axes) == 3
+    assert any(ax.get_xlabel() == "score" for ax in fig.axes)  # the titled colour bar
+    truth = np.arange(demo.source.n_vertices)
+    fig = plot_diagnosis(d, t_true=truth)
+    titles = [ax.get_title() for ax in fig.axes]
+    auc_title = next(t for t in titles if "AUC of score" in t)
+    assert float(auc_title.rsplit(" ", 1)[1]) > 0.9  # the planted patch is the only error
+    with pytest.raises(ValueError, match="color_range must be"):
+        plot_diagnosis(d, color_range=(1, 0))

@@ -3,9 +3,9 @@
 Depends on the engine; the engine never imports from here.
 """
 
-from .static import plot_analysis, plot_error_curves, plot_shapes
+from .static import plot_analysis, plot_diagnosis, plot_error_curves, plot_shapes
 
-__all__ = ["plot_analysis", "plot_shapes", "plot_error_curves", "MapInspector", "CollectionInspector"]
+__all__ = ["plot_analysis", "plot_shapes", "plot_error_curves", "plot_diagnosis", "MapInspector", "CollectionInspector"]
 
 
 def __getattr__(name):

@@ -4,9 +4,28 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["shared_range", "to_rgb", "xyz_colors", "DEFAULT_CMAP"]
+__all__ = ["shared_range", "to_rgb", "xyz_colors", "region_rgb", "DEFAULT_CMAP", "SCORE_CMAP", "REGION_PALETTE"]
 
 DEFAULT_CMAP = "RdBu_r"
+#: Colour map of the diagnosis score (0 = fine, high = likely wrong).
+SCORE_CMAP = "magma_r"
+#: Region colours, in region order (matplotlib's tab10 without its grey); vertices
+#: outside every region are light grey.
+REGION_PALETTE = np.array(
+    [
+        [0.122, 0.467, 0.706],
+        [1.000, 0.498, 0.055],
+        [0.173, 0.627, 0.173],
+        [0.839, 0.153, 0.157],
+        [0.580, 0.404, 0.741],
+        [0.549, 0.337, 0.294],
+        [0.890, 0.467, 0.761],
+        [0.737, 0.741, 0.133],
+        [0.090, 0.745, 0.812],
+    ],
+    dtype=np.float32,
+)
+NO_REGION = np.array([0.85, 0.85, 0.85], dtype=np.float32)
 
 
 def shared_range(*arrays, symmetric=None):
@@ -58,3 +77,17 @@ def xyz_colors(target_vertices, t):
     lo, hi = v.min(0), v.max(0)
     rgb = ((v - lo) / np.where(hi > lo, hi - lo, 1.0)).astype(np.float32)
     return rgb[np.asarray(t)], rgb
+
+
+def region_rgb(labels, n_regions=None):
+    """(n, 3) float32 RGB: region i in ``REGION_PALETTE[i]``, the rest (label -1 or >= n_regions) grey.
+
+    Regions past the palette's length are grey too: more colours than that
+    cannot be told apart.
+    """
+    labels = np.asarray(labels)
+    n_regions = len(REGION_PALETTE) if n_regions is None else min(int(n_regions), len(REGION_PALETTE))
+    rgb = np.tile(NO_REGION, (labels.size, 1))
+    shown = (labels >= 0) & (labels < n_regions)
+    rgb[shown] = REGION_PALETTE[labels[shown]]
+    return rgb

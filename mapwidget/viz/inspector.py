@@ -14,11 +14,15 @@ import traceback
 
 import numpy as np
 
-from ..analysis import MapAnalysis, analyze_map
+from ..analysis import OPERATORS, CollectionAnalysis, MapAnalysis, analyze_collection, analyze_map
+from ..diagnosis import MapDiagnosis, diagnose_map
 from ..io import load_map, load_shape
-from .colors import DEFAULT_CMAP, shared_range, to_rgb, xyz_colors
+from ..metrics import geodesic_error
+from ..nearest import nearest_neighbors
+from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, region_rgb, shared_range, to_rgb, xyz_colors
 from .plot import SingularValuePlot, agg_figure, canvas_png, colorbar_png
 from .scene import ShapeView
+from .static import plot_analysis, plot_diagnosis, score_range
 
 __all__ = ["MapInspector", "CollectionInspector"]
 
@@ -68,8 +72,29 @@ class MapInspector(_Widgets):
         at this size); default ``max(k, 60)``.
     measure : str or array or tuple
         As in :func:`mapwidget.analyze_map`.
+    operator : {"area", "conformal"}
+        What the indicators compare (:data:`mapwidget.analysis.OPERATORS`);
+        the "operator" menu switches between them.
+    diagnosis : MapDiagnosis, optional
+        A finished :func:`mapwidget.diagnose_map` of this map; otherwise it is
+        computed the first time the view switches to "regions" or "score".
+    t_true, mask : (n_source,) ndarray, optional
+        Ground truth (e.g. :func:`mapwidget.map_from_vts`): adds the "error"
+        view, the true geodesic error on the source.
     width, height : int
         Size of each 3D canvas in pixels.
+
+    Views (the "view" buttons)
+
+    ============== =====================================================
+    ``indicators`` the paper's indicators: w∘T on M, w on N, one scale
+    ``regions``    diagnosis regions on M in distinct colours, their
+                   images on N in the same colours, a readout per region
+    ``score``      the diagnosis score on M; on N the mean score of the
+                   source vertices mapped to each vertex
+    ``error``      with ``t_true``: the true geodesic error on M (√area),
+                   each vertex showing its nearest known vertex's error
+    ============== =====================================================
 
     Attributes
     ----------
@@ -90,11 +115,20 @@ class MapInspector(_Widgets):
         width=400,
         height=360,
         cmap=DEFAULT_CMAP,
+        *,
+        operator="area",
+        diagnosis=None,
+        t_true=None,
+        mask=None,
         **analysis_kwargs,
     ):
         import ipywidgets as w
 
         self._analysis_kwargs = analysis_kwargs
+        if diagnosis is not None and not isinstance(diagnosis, MapDiagnosis):
+            raise TypeError(
+                f"diagnosis must be a MapDiagnosis (from mapwidget.diagnose_map), got {type(diagnosis).__name__}"
+            )
         if isinstance(source, MapAnalysis):
             self._full = source
             k = source.k
@@ -104,8 +138,20 @@ class MapInspector(_Widgets):
                     "MapInspector(source, target, t, ...) needs the target shape and the map, or a MapAnalysis"
                 )
             k_max = max(k, 60) if k_max is None else int(k_max)
-            self._full = analyze_map(source, target, t, k=k_max, measure=measure, **analysis_kwargs)
+            self._full = analyze_map(source, target, t, k=k_max, measure=measure, operator=operator, **analysis_kwargs)
         self._measure = measure
+        if diagnosis is not None and (
+            diagnosis.map.shape != self._full.map.shape or np.any(diagnosis.map != self._full.map)
+        ):
+            raise ValueError("diagnosis was made for another map than the inspector's")
+        self.diagnosis = diagnosis
+        self._truth_error = None
+        if t_true is not None:
+            err, idx = geodesic_error(self._full.target, self._full.map, t_true, mask=mask, units="sqrt_area")
+            # unknown vertices show their nearest known vertex's error (a display choice, said in the label)
+            src = self._full.source.vertices
+            self._truth_error = err[nearest_neighbors(src[idx], src)]
+            self._truth_known = idx.size
         self.analysis = self._full.at_scale(min(k, self._full.k))
         self.cmap = cmap
         self.selected_vertex = None
@@ -113,7 +159,7 @@ class MapInspector(_Widgets):
         self.source_view = ShapeView(self._full.source, width, height, pickable=True)
         self.target_view = ShapeView(self._full.target, width, height)
 
-        kmax = self._full.target_basis.k
+        kmax = self._full.max_k
         self.index = w.IntSlider(value=1, min=1, max=self.analysis.k, description="indicator", continuous_update=False)
         self.prev_button = w.Button(description="◀", layout=w.Layout(width="36px"), tooltip="previous indicator")
         self.next_button = w.Button(description="▶", layout=w.Layout(width="36px"), tooltip="next indicator")
@@ -129,6 +175,9 @@ class MapInspector(_Widgets):
         self.measure_menu = w.Dropdown(
             options=measures, value=measure if isinstance(measure, str) else "custom", description="measure"
         )
+        self.operator_menu = w.Dropdown(options=list(OPERATORS), value=self._full.operator, description="operator")
+        views = ["indicators", "regions", "score"] + (["error"] if t_true is not None else [])
+        self.view = w.ToggleButtons(options=views, value="indicators", description="view")
         self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
         self.global_view = w.Checkbox(value=False, description="global view (XYZ colour transfer)")
         self.link_cameras = w.Checkbox(value=True, description="link cameras")
@@ -150,6 +199,8 @@ class MapInspector(_Widgets):
         self.global_view.observe(self._guard(self._on_selection), names="value")
         self.k_slider.observe(self._guard(self._on_scale), names="value")
         self.measure_menu.observe(self._guard(self._on_measure), names="value")
+        self.operator_menu.observe(self._guard(self._on_measure), names="value")
+        self.view.observe(self._guard(self._on_selection), names="value")
         self.link_cameras.observe(self._guard(self._on_link), names="value")
         self.prev_button.on_click(self._guard(lambda _: self._step(-1)))
         self.next_button.on_click(self._guard(lambda _: self._step(+1)))
@@ -170,10 +221,12 @@ class MapInspector(_Widgets):
         views = w.HBox([self.source_view.renderer, self.target_view.renderer])
         controls = w.VBox(
             [
+                self.view,
                 w.HBox([self.prev_button, self.index, self.next_button]),
                 self.end,
                 self.k_slider,
                 self.measure_menu,
+                self.operator_menu,
                 self.cmap_menu,
                 self.global_view,
                 self.link_cameras,
@@ -218,15 +271,23 @@ class MapInspector(_Widgets):
         self._redraw()
 
     def _on_measure(self, change):
-        if change["new"] == "custom":
-            measure = self._measure
-        else:
-            measure = change["new"]
+        measure = self._measure
+        if self.measure_menu.value != "custom":
+            measure = self.measure_menu.value
         a = self._full
+        operator = self.operator_menu.value
         self._full = analyze_map(
-            a.source, a.target, a.map, k=a.target_basis.k, k_source=a.k_source, measure=measure, **self._analysis_kwargs
+            a.source,
+            a.target,
+            a.map,
+            k=a.max_k,
+            k_source=a.k_source,
+            measure=measure,
+            operator=operator,
+            **self._analysis_kwargs,
         )
-        self.analysis = self._full.at_scale(self.k_slider.value)
+        self.k_slider.max = self._full.max_k
+        self.analysis = self._full.at_scale(min(self.k_slider.value, self._full.max_k))
         self._redraw()
 
     def _on_link(self, change=None):
@@ -271,28 +332,77 @@ class MapInspector(_Widgets):
         shown = self.analysis.indicators(self.selected_index)
         return shown.source_functions[:, 0], shown.target_functions[:, 0]
 
+    def _diagnosis(self):
+        if self.diagnosis is None:
+            a = self._full
+            self.diagnosis = diagnose_map(a.source, a.target, a.map, progress=False)
+        return self.diagnosis
+
+    def _diagnosis_colors(self, view):
+        """Colours of a diagnosis view and the colour-bar label (None: no bar)."""
+        d = self._diagnosis() if view in ("regions", "score") else None
+        if view == "regions":
+            shown = min(len(d.regions), len(REGION_PALETTE))
+            target_labels = np.full(d.target.n_vertices, -1)
+            for i in range(shown - 1, -1, -1):
+                target_labels[d.regions[i].image] = i
+            return region_rgb(d.region_labels, shown), region_rgb(target_labels, shown), None
+        if view == "score":
+            lo, hi = score_range(d.score)
+            hits = np.bincount(d.map, minlength=d.target.n_vertices)
+            pushed = np.bincount(d.map, d.score, minlength=d.target.n_vertices) / np.maximum(hits, 1)
+            label = "diagnosis score (high = likely wrong); N: mean over the vertices mapped there"
+            return to_rgb(d.score, lo, hi, SCORE_CMAP), to_rgb(pushed, lo, hi, SCORE_CMAP), (lo, hi, label)
+        err = self._truth_error
+        hi = max(0.1, float(np.percentile(err, 95)))
+        label = f"true geodesic error / √area ({self._truth_known} known vertices; others show the nearest one's)"
+        grey = np.full((self._full.target.n_vertices, 3), 0.85, dtype=np.float32)
+        return to_rgb(err, 0.0, hi, SCORE_CMAP), grey, (0.0, hi, label)
+
+    def _set_colorbar(self, cmap, lo, hi, label):
+        if cmap != self._colorbar_cmap:
+            self.colorbar.value = colorbar_png(cmap)
+            self._colorbar_cmap = cmap
+        self.colorbar.layout.visibility = "visible"
+        self.colorbar_low.value = f"<div style='text-align:right;padding-right:6px'>{lo:.3g}</div>"
+        self.colorbar_high.value = f"<div style='padding-left:6px'>{hi:.3g}</div>"
+        self.colorbar_label.value = label
+
+    def _hide_colorbar(self, label):
+        self.colorbar.layout.visibility = "hidden"
+        self.colorbar_low.value = self.colorbar_high.value = ""
+        self.colorbar_label.value = label
+
     def _redraw(self):
         a = self.analysis
         j = self.selected_index
         cmap = self.cmap_menu.value
+        if self.view.value != "indicators":
+            src_rgb, tgt_rgb, bar = self._diagnosis_colors(self.view.value)
+            if bar is None:
+                self._hide_colorbar("regions in distinct colours; their images on N in the same colours")
+            else:
+                self._set_colorbar(SCORE_CMAP, *bar)
+            self.source_view.set_colors(src_rgb)
+            self.target_view.set_colors(tgt_rgb)
+            self.sv_image.value = self.sv_plot.render(a.singular_values, j, title=f"singular values, k = {a.k}")
+            self._update_diagnosis_readout()
+            return
         if self.global_view.value:
             src_rgb, tgt_rgb = xyz_colors(a.target.vertices, a.map)
-            self.colorbar.layout.visibility = "hidden"
-            self.colorbar_low.value = self.colorbar_high.value = ""
-            self.colorbar_label.value = "global view: target XYZ as RGB, pulled back to the source"
+            self._hide_colorbar("global view: target XYZ as RGB, pulled back to the source")
         else:
             w_m, w_n = self.current_values()
             vmin, vmax = shared_range(w_m, w_n)
             src_rgb = to_rgb(w_m, vmin, vmax, cmap)
             tgt_rgb = to_rgb(w_n, vmin, vmax, cmap)
-            if cmap != self._colorbar_cmap:
-                self.colorbar.value = colorbar_png(cmap)
-                self._colorbar_cmap = cmap
-            self.colorbar.layout.visibility = "visible"
-            self.colorbar_low.value = f"<div style='text-align:right;padding-right:6px'>{vmin:.3g}</div>"
-            self.colorbar_high.value = f"<div style='padding-left:6px'>{vmax:.3g}</div>"
-            self.colorbar_label.value = (
-                f"w<sub>{j + 1}</sub> on both shapes, one scale (s<sub>{j + 1}</sub> = {a.singular_values[j]:.3f})"
+            self._set_colorbar(
+                cmap,
+                vmin,
+                vmax,
+                f"w<sub>{j + 1}</sub> on both shapes, one scale (s<sub>{j + 1}</sub> = {a.singular_values[j]:.3f}"
+                + (", Dirichlet energy ratio" if a.operator == "conformal" else "")
+                + ")",
             )
         self.source_view.set_colors(src_rgb)
         self.target_view.set_colors(tgt_rgb)
@@ -319,11 +429,32 @@ class MapInspector(_Widgets):
             f"local area ratio μ_M(x)/μ_N(T(x)) = {ratio:.3g}"
         )
 
+    def _update_diagnosis_readout(self):
+        d = self._diagnosis()
+        rows = []
+        for i, r in enumerate(d.regions[: len(REGION_PALETTE)]):
+            colour = "#" + "".join(f"{int(255 * c):02x}" for c in REGION_PALETTE[i])
+            rows.append(
+                f"<span style='color:{colour}'>&#9632;</span> region {i + 1}: "
+                f"{html.escape(r.describe(d.source.name or 'M', d.target.name or 'N'))}"
+            )
+        if not rows:
+            rows.append("no problem region: no part of M scores above the region level")
+        verdict = "<b>FLIPPED</b>: the map mirrors the shape" if d.flipped else "orientation kept"
+        rows.append(f"{100 * d.orientation:.0f}% of triangles reversed: {verdict}")
+        x = self.selected_vertex
+        if x is not None:
+            self.source_view.mark(x)
+            self.target_view.mark(int(d.map[x]))
+            parts = ", ".join(f"{name} {values[x]:.3g}" for name, values in d.components.items())
+            rows.append(f"vertex x = {x} → T(x) = {int(d.map[x])}: score {d.score[x]:.2f} ({parts})")
+        self.readout.value = "<br>".join(rows)
+
     # -- output ------------------------------------------------------------------------
     def save_png(self, path, **kwargs):
-        """Static figure of the current view (both shapes, shared scale, singular values)."""
-        from .static import plot_analysis
-
+        """Static figure of the current view (both shapes, shared scale, singular values; or the diagnosis)."""
+        if self.view.value != "indicators":
+            return plot_diagnosis(self._diagnosis(), path=path, **kwargs)
         return plot_analysis(self.analysis, index=self.selected_index, cmap=self.cmap_menu.value, path=path, **kwargs)
 
 
@@ -348,8 +479,6 @@ class CollectionInspector(_Widgets):
         self, sources, target=None, maps=None, k=30, width=400, height=360, cmap=DEFAULT_CMAP, **analysis_kwargs
     ):
         import ipywidgets as w
-
-        from ..analysis import CollectionAnalysis, analyze_collection
 
         if isinstance(sources, CollectionAnalysis):
             self.collection = sources

@@ -13,16 +13,17 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..analysis import MapAnalysis
+from ..diagnosis import REGION_LEVEL, MapDiagnosis
 from ..geometry import face_normals
-from ..metrics import ErrorCurve
+from ..metrics import ErrorCurve, detection_auc, geodesic_error
 from ..shape import Shape
-from .colors import DEFAULT_CMAP, shared_range, to_rgb
+from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, region_rgb, shared_range, to_rgb
 
 if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["plot_analysis", "plot_shapes", "plot_error_curves", "plot_singular_values", "draw_shape"]
+__all__ = ["plot_analysis", "plot_shapes", "plot_error_curves", "plot_singular_values", "draw_shape", "plot_diagnosis"]
 
 
 def _light(v, f):
@@ -33,18 +34,27 @@ def _light(v, f):
     return 0.35 + 0.65 * np.abs(n @ light)
 
 
-def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-65, zoom=1.45):
+def _plot_coordinates(points):
+    # matplotlib's 3D axes are z-up; meshes are usually y-up: plot (x, -z, y)
+    return np.asarray(points)[:, [0, 2, 1]] * np.array([1.0, -1.0, 1.0])
+
+
+def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-65, zoom=1.45, colors=None):
     """Draw a shape on a 3D axes, coloured by per-vertex ``values``.
 
     ``zoom`` enlarges the shape within its panel (matplotlib leaves a wide margin).
+    ``colors``, an ``(n_vertices, 3)`` RGB array, replaces the colour map (for
+    categories such as regions); ``values`` is then ignored.
     """
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    # matplotlib's 3D axes are z-up; meshes are usually y-up: plot (x, -z, y)
-    v = shape.vertices[:, [0, 2, 1]] * np.array([1.0, -1.0, 1.0])
+    v = _plot_coordinates(shape.vertices)
     f = shape.faces
-    face_values = np.asarray(values)[f].mean(1)
-    rgb = to_rgb(face_values, vmin, vmax, cmap) * _light(v, f)[:, None]
+    if colors is None:
+        rgb = to_rgb(np.asarray(values)[f].mean(1), vmin, vmax, cmap)
+    else:
+        rgb = np.asarray(colors, dtype=float)[f].mean(1)
+    rgb = rgb * _light(v, f)[:, None]
     poly = Poly3DCollection(v[f], facecolors=np.clip(rgb, 0, 1), edgecolors="none", linewidths=0)
     ax.add_collection3d(poly)
     centre = 0.5 * (v.min(0) + v.max(0))
@@ -253,3 +263,111 @@ def plot_error_curves(
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return fig
+
+
+def score_range(score):
+    """Colour range of a diagnosis score: 0 to at least twice the region level."""
+    return 0.0, max(2.0 * REGION_LEVEL, float(np.percentile(score, 99)))
+
+
+def truth_errors(diagnosis, t_true, mask):
+    """Ground-truth error (√area) of the diagnosed map and the vertices it belongs to."""
+    return geodesic_error(diagnosis.target, diagnosis.map, t_true, mask=mask, units="sqrt_area")
+
+
+def plot_diagnosis(
+    diagnosis: MapDiagnosis,
+    *,
+    t_true: ArrayLike | None = None,
+    mask: ArrayLike | None = None,
+    error_level: float = 0.05,
+    n_regions: int = len(REGION_PALETTE),
+    color_range: tuple[float, float] | None = None,
+    elev: float = 20,
+    azim: float = -65,
+    path: str | os.PathLike | None = None,
+    dpi: int = 110,
+) -> Figure:
+    """The diagnosis view: score, regions on M and their images on N, optionally the true error.
+
+    Parameters
+    ----------
+    diagnosis : MapDiagnosis
+    t_true, mask : (n_source,) ndarray, optional
+        Ground truth (e.g. from :func:`mapwidget.map_from_vts`); adds a panel
+        with the true geodesic error at the known vertices and the ROC AUC of
+        the score against ``error > error_level`` there.
+    n_regions : int
+        Regions drawn in colour (at most the palette's 9); the rest are grey.
+    color_range : (float, float), optional
+        Range of the score's colour bar; default 0 to max(2 × region level,
+        99th percentile).
+    path : str, optional
+        Save the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    d = diagnosis
+    n_panels = 3 + (t_true is not None)
+    fig = plt.figure(figsize=(3.4 * n_panels, 4.4))
+    fig.subplots_adjust(left=0, right=1, top=0.86, bottom=0.16, wspace=0.02)
+    vmin, vmax = score_range(d.score) if color_range is None else _checked_range(color_range)
+    ax = fig.add_subplot(1, n_panels, 1, projection="3d")
+    draw_shape(ax, d.source, d.score, vmin, vmax, SCORE_CMAP, elev, azim, zoom=1.7)
+    ax.set_title("score on M (high = likely wrong)", fontsize=9)
+    sm = plt.cm.ScalarMappable(cmap=SCORE_CMAP, norm=plt.Normalize(vmin, vmax))
+    fig.colorbar(sm, ax=ax, orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="score")
+    shown = min(len(d.regions), n_regions, len(REGION_PALETTE))
+    target_labels = np.full(d.target.n_vertices, -1)
+    for i in range(shown - 1, -1, -1):  # region 1 drawn last, so it wins where images overlap
+        target_labels[d.regions[i].image] = i
+    ax = fig.add_subplot(1, n_panels, 2, projection="3d")
+    draw_shape(ax, d.source, None, 0, 1, colors=region_rgb(d.region_labels, shown), elev=elev, azim=azim, zoom=1.7)
+    ax.set_title(f"{len(d.regions)} problem region(s) on M", fontsize=9)
+    ax = fig.add_subplot(1, n_panels, 3, projection="3d")
+    draw_shape(ax, d.target, None, 0, 1, colors=region_rgb(target_labels, shown), elev=elev, azim=azim, zoom=1.7)
+    ax.set_title("where they go on N (same colours)", fontsize=9)
+    lines = [
+        f"region {i + 1}: {100 * r.area_fraction:.1f}% of M, score {r.mean_score:.1f}, {r.dominant}"
+        for i, r in enumerate(d.regions[:shown])
+    ]
+    verdict = "FLIPPED" if d.flipped else "orientation kept"
+    lines.append(f"{100 * d.orientation:.0f}% of triangles reversed: {verdict}")
+    fig.text(0.01, 0.0, _plain("\n".join(lines)), fontsize=7, ha="left", va="bottom")
+    if t_true is not None:
+        err, idx = truth_errors(d, t_true, mask)
+        ax = fig.add_subplot(1, n_panels, 4, projection="3d")
+        draw_shape(
+            ax, d.source, None, 0, 1, colors=np.full((d.source.n_vertices, 3), 0.85), elev=elev, azim=azim, zoom=1.7
+        )
+        p = _plot_coordinates(d.source.vertices[idx])
+        hi = max(2 * error_level, float(np.percentile(err, 95)))
+        sc = ax.scatter(p[:, 0], p[:, 1], p[:, 2], c=err, cmap=SCORE_CMAP, vmin=0, vmax=hi, s=6, depthshade=False)
+        labels = err > error_level
+        auc = detection_auc(d.score[idx], labels) if 0 < labels.sum() < labels.size else float("nan")
+        ax.set_title(
+            f"true error at {idx.size} known points\nAUC of score vs error > {error_level:g}: {auc:.2f}", fontsize=9
+        )
+        fig.colorbar(
+            sc, ax=ax, orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="geodesic error / √area"
+        )
+    fig.suptitle(_plain(d.summary()), fontsize=9)
+    if path is not None:
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    return fig
+
+
+def _plain(text):
+    """Text for a matplotlib label: file names are data, never mathtext."""
+    return str(text).replace("$", r"\$")
+
+
+def _checked_range(color_range):
+    lo, hi = (float(x) for x in color_range)
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise ValueError(f"color_range must be (low, high) with low < high, got {tuple(color_range)!r}")
+    return lo, hi

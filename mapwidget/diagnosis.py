@@ -1,0 +1,535 @@
+"""Where is a map wrong? A per-vertex error score without ground truth (issue #13).
+
+The paper's indicators say *how much* a map distorts measure, and where; they
+do not say which points are mapped to the wrong place, and they cannot see a
+mirror (paper §5.2). :func:`diagnose_map` combines signals the engine can
+compute without ground truth into one per-vertex ``score``, splits the
+high-scoring part of the source into connected ``regions`` (each with its image
+on the target), and measures the map's ``orientation``.
+
+The signals (``MapDiagnosis.components``), each ``(n_source,)``, with the
+weight and scale of each scored one in :data:`SCORE_TERMS`:
+
+``distortion`` (weight 4, scale 0.03)
+    Local metric distortion: the mean of ``|d_N(T(x), T(a)) − d_M(x, a)|`` over
+    anchor points a near x (Gaussian window of 0.2 √area on M), in units of
+    √area; anchors whose own distortion is high count less (one reweighting
+    pass). See :func:`anchor_distortion`.
+``indicators`` (weight 1, scale 0.45)
+    The paper's indicators weighted by how far their singular value is from 1:
+    ``Σ_i (log s_i)² (w_i ∘ T)(x)²`` at k = 30.
+``descriptor`` (weight 1, scale 0.2)
+    Heat kernel signature mismatch: ``|z(log h_M)(x) − z(log h_N)(T(x))|``
+    averaged over three diffusion times, z the standardisation over the shape,
+    smoothed over 5 rings. See :func:`descriptor_mismatch`.
+``round_trip`` (weight 1, scale 0.1; only with ``reverse``)
+    ``‖x − T_rev(T(x))‖ / √area(M)``, Euclidean (a geodesic per vertex would
+    need a Dijkstra from every vertex).
+``flips`` (not scored)
+    The fraction of the triangles around x whose image is reversed, smoothed
+    over 5 rings. Shown, not scored: it is noisy on every real map.
+
+``score = Σ weight · component / scale / Σ weight`` over the components that
+were computed, so 1 is the level of a typical real algorithm map and 0 a
+perfect isometry. The weights and scales were chosen once, by measurement on
+the real maps of the shared TOSCA data (``benchmarks/diagnosis.py``; the scales
+are typical values of each signal there), and are the same for every map.
+
+Regions: the score is averaged over 5 rings, the vertices where it is at
+least :data:`REGION_LEVEL` form a subgraph of the source mesh, and each
+connected component covering at least :data:`REGION_MIN_AREA` of the source
+area is a region.
+
+Orientation: the fraction of source triangles with a non-degenerate image
+whose image winds against the target's surface normals. A map that mirrors
+left and right reverses almost every triangle (0.75–0.97 on the mirrored
+TOSCA truths, ``.sym.vts``, of the 40 benchmark pairs); the 56 real algorithm
+maps stay at or below 0.43 and the true maps at or below 0.23. ``flipped`` is
+``orientation > FLIP_LEVEL``.
+
+Not detected: a swap of front/back *and* left/right is a half turn, which keeps
+orientation, so ``flipped`` cannot see it. Where the half turn is close to an
+isometry of the shape (front and back legs alike) no signal here sees it
+either; only the parts where front and back differ (a head against a tail)
+score high. On the demo creature, whose half turn sends the head to the tail,
+the regions cover 12 % of the surface and ``flipped`` is False.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import ArrayLike
+from scipy.sparse.csgraph import connected_components, dijkstra
+
+from . import cache as _cache
+from .analysis import MapAnalysis, analyze_map
+from .geometry import vertex_normals
+from .io import ShapeLike, as_shape
+from .measures import MeasureLike
+from .shape import Shape, check_map
+from .spectrum import hks
+
+__all__ = [
+    "diagnose_map",
+    "MapDiagnosis",
+    "Region",
+    "region_summary",
+    "SCORE_TERMS",
+    "REGION_LEVEL",
+    "REGION_MIN_AREA",
+    "FLIP_LEVEL",
+    "anchor_distortion",
+    "triangle_orientation",
+    "descriptor_mismatch",
+]
+
+#: Each scored component: (weight, scale). See the module docstring.
+SCORE_TERMS: dict[str, tuple[float, float]] = {
+    "distortion": (4.0, 0.03),
+    "indicators": (1.0, 0.45),
+    "descriptor": (1.0, 0.2),
+    "round_trip": (1.0, 0.1),
+}
+#: Smoothed score at or above which a vertex belongs to a problem region.
+REGION_LEVEL = 1.5
+#: Smallest region kept, as a fraction of the source area.
+REGION_MIN_AREA = 0.005
+#: ``flipped`` is ``orientation > FLIP_LEVEL``.
+FLIP_LEVEL = 0.5
+#: Number of anchor points for the metric distortion (capped by the mesh).
+N_ANCHORS = 300
+#: Width of the anchor window, in units of √area of the source.
+ANCHOR_WINDOW = 0.2
+#: Diffusion times of the descriptor component (shape scaled to unit area).
+DESCRIPTOR_TIMES = (0.005, 0.02, 0.1)
+SMOOTHING_RINGS = 5
+_ANCHOR_VERSION = 1
+
+
+def _neighbour_average(shape: Shape, f: np.ndarray, rings: int = SMOOTHING_RINGS) -> np.ndarray:
+    """``f`` averaged ``rings`` times over each vertex and its edge neighbours."""
+    a = shape.graph.copy()
+    a.data[:] = 1.0
+    a = (a + sp.eye(shape.n_vertices, format="csr")).tocsr()
+    degree = np.asarray(a.sum(axis=1)).ravel()
+    for _ in range(rings):
+        f = (a @ f) / degree
+    return f
+
+
+def _farthest_points(shape: Shape, m: int) -> np.ndarray:
+    """m vertices by farthest-point sampling in the graph metric, from vertex 0."""
+    chosen = [0]
+    d = dijkstra(shape.graph, directed=False, indices=0)
+    d[~np.isfinite(d)] = 0.0  # other components: unreachable, never chosen after their first
+    for _ in range(m - 1):
+        nxt = int(np.argmax(d))
+        if d[nxt] <= 0:
+            break
+        chosen.append(nxt)
+        row = dijkstra(shape.graph, directed=False, indices=nxt)
+        row[~np.isfinite(row)] = 0.0
+        d = np.minimum(d, row)
+    return np.array(chosen, dtype=np.int64)
+
+
+def _anchors(shape: Shape, m: int, use_cache: bool):
+    """Anchor vertices and their distance rows ``(m, n_vertices)`` in √area units (cached)."""
+    key = _cache.make_key("anchors", _ANCHOR_VERSION, shape.fingerprint, m)
+    stored = _cache.load(key) if use_cache else None
+    if stored is not None:
+        return stored["anchors"], stored["distances"]
+    anchors = _farthest_points(shape, m)
+    distances = dijkstra(shape.graph, directed=False, indices=anchors) / np.sqrt(shape.area)
+    if use_cache:
+        _cache.store(key, {"anchors": anchors, "distances": distances})
+    return anchors, distances
+
+
+def anchor_distortion(
+    source: ShapeLike,
+    target: ShapeLike,
+    t: ArrayLike,
+    *,
+    n_anchors: int = N_ANCHORS,
+    window: float = ANCHOR_WINDOW,
+    cache: bool = True,
+) -> np.ndarray:
+    """Local metric distortion of a map, per source vertex.
+
+    For anchors a (farthest-point samples of M), compares the geodesic distance
+    d_M(x, a) with d_N(T(x), T(a)), both in units of √area of their shape, and
+    averages the absolute difference with Gaussian weights
+    ``exp(-(d_M(x, a) / window)²)``.
+    Anchors that are themselves badly mapped would spoil their neighbourhood,
+    so a second pass down-weights each anchor by ``exp(-(e_a / median e)²)``,
+    e_a being its own first-pass value.
+
+    Only graph Dijkstra from the anchors and their images is run: ``2 n_anchors``
+    single-source solves, no dense distance matrix. The source side is cached.
+
+    Returns
+    -------
+    (n_source,) ndarray
+        In units of √area; 0 for an isometry.
+    """
+    source = as_shape(source, "source")
+    target = as_shape(target, "target")
+    t = check_map(t, source.n_vertices, target.n_vertices, warn_coverage=False)
+    m = int(min(n_anchors, source.n_vertices))
+    anchors, dm = _anchors(source, m, cache)
+    images, inverse = np.unique(t[anchors], return_inverse=True)
+    dn = (dijkstra(target.graph, directed=False, indices=images) / np.sqrt(target.area))[inverse][:, t]
+    gap = np.abs(dn - dm)
+    # a vertex in another component than an anchor (or its image) has no distance to it
+    reachable = np.isfinite(gap)
+    gap[~reachable] = 0.0
+    window_weight = np.where(reachable, np.exp(-((np.where(reachable, dm, 0) / window) ** 2)), 0.0)
+    weights = window_weight
+    for _ in range(2):
+        total = weights.sum(axis=0)
+        value = (weights * gap).sum(axis=0) / np.where(total > 0, total, 1.0)
+        own = value[anchors]
+        typical = np.median(own)
+        reliability = np.exp(-((own / typical) ** 2)) if typical > 0 else np.ones(m)
+        weights = window_weight * reliability[:, None]
+    return value
+
+
+def triangle_orientation(source: ShapeLike, target: ShapeLike, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Which source triangles the map reverses.
+
+    The image of triangle (a, b, c) is the triangle (T(a), T(b), T(c)) in the
+    target's coordinates; it is reversed when its normal points against the
+    target's vertex normals at its corners.
+
+    Returns
+    -------
+    reversed : (n_faces,) bool ndarray
+    valid : (n_faces,) bool ndarray
+        False where the image is degenerate (two corners on one vertex).
+    """
+    source = as_shape(source, "source")
+    target = as_shape(target, "target")
+    t = check_map(t, source.n_vertices, target.n_vertices, warn_coverage=False)
+    image = t[source.faces]
+    v = target.vertices
+    normal = np.cross(v[image[:, 1]] - v[image[:, 0]], v[image[:, 2]] - v[image[:, 0]])
+    surface = vertex_normals(target.vertices, target.faces)[image].sum(axis=1)
+    valid = np.linalg.norm(normal, axis=1) > 0
+    return valid & (np.einsum("ij,ij->i", normal, surface) < 0), valid
+
+
+def descriptor_mismatch(
+    source: ShapeLike, target: ShapeLike, t: ArrayLike, *, times=DESCRIPTOR_TIMES, cache: bool = True
+) -> np.ndarray:
+    """``|z(log h_M)(x) − z(log h_N)(T(x))|`` averaged over ``times``, per source vertex (unsmoothed).
+
+    h is the heat kernel signature at each time, z its standardisation over the
+    shape (mean 0, standard deviation 1), which makes shapes of different size
+    and proportions comparable.
+    """
+    source = as_shape(source, "source")
+    target = as_shape(target, "target")
+    t = check_map(t, source.n_vertices, target.n_vertices, warn_coverage=False)
+
+    def z(shape, time):
+        h = np.log(np.maximum(hks(shape, time, cache=cache, progress=False), 1e-300))
+        sd = h.std()
+        return (h - h.mean()) / (sd if sd > 0 else 1.0)
+
+    return np.mean([np.abs(z(source, s) - z(target, s)[t]) for s in times], axis=0)
+
+
+@dataclass(frozen=True)
+class Region:
+    """A connected problem region on the source and where it goes.
+
+    Attributes
+    ----------
+    vertices : (m,) int ndarray
+        Source vertex ids.
+    image : (p,) int ndarray
+        The distinct target vertices they map to.
+    area_fraction : float
+        Share of the source area (vertex measure) it covers.
+    mean_score : float
+    dominant : str
+        The component contributing most to its score.
+    indicator : int
+        The indicator (position in the descending singular values) with the
+        largest weighted energy ``(log s)² (w∘T)²`` in the region.
+    singular_value : float
+        That indicator's singular value: above 1 the region's image receives
+        too much measure, below 1 too little.
+    """
+
+    vertices: np.ndarray
+    image: np.ndarray
+    area_fraction: float
+    mean_score: float
+    dominant: str
+    indicator: int
+    singular_value: float
+
+    def to_dict(self) -> dict:
+        return {
+            "n_vertices": int(self.vertices.size),
+            "n_image_vertices": int(self.image.size),
+            "area_fraction": float(self.area_fraction),
+            "mean_score": float(self.mean_score),
+            "dominant": self.dominant,
+            "indicator": int(self.indicator),
+            "singular_value": float(self.singular_value),
+        }
+
+    def describe(self, source_name: str = "source", target_name: str = "target") -> str:
+        kind = "stretch" if self.singular_value > 1 else "shrink"
+        return (
+            f"{100 * self.area_fraction:.1f}% of {source_name} ({self.vertices.size} vertices, "
+            f"mean score {self.mean_score:.2f}, mostly {self.dominant}) -> {self.image.size} vertices of "
+            f"{target_name}; indicator #{self.indicator + 1} ({kind}, s = {self.singular_value:.2f})"
+        )
+
+
+@dataclass(frozen=True)
+class MapDiagnosis:
+    """Result of :func:`diagnose_map`.
+
+    Attributes
+    ----------
+    source, target : Shape
+    map : (n_source,) int ndarray
+    score : (n_source,) ndarray
+        Higher where the map is more likely wrong; ~1 on a typical real map,
+        0 on an isometry.
+    components : dict of str to (n_source,) ndarray
+        Each signal in its own units (see :mod:`mapwidget.diagnosis`).
+    regions : list of Region
+        Sorted by area fraction × mean score, largest first.
+    orientation : float
+        Fraction of source triangles whose image is reversed.
+    flipped : bool
+        ``orientation > FLIP_LEVEL``: the map mirrors the shape.
+    reverse_orientation : float or None
+        The same fraction for the reverse map, when one was given.
+    analysis : MapAnalysis
+        The indicator analysis the ``indicators`` component came from.
+    """
+
+    source: Shape
+    target: Shape
+    map: np.ndarray
+    score: np.ndarray
+    components: dict
+    regions: list
+    orientation: float
+    flipped: bool
+    analysis: MapAnalysis
+    reverse_orientation: float | None = None
+    region_labels: np.ndarray = field(default=None, repr=False)
+
+    def summary(self) -> str:
+        """One line: score, regions, orientation verdict."""
+        verdict = "FLIPPED (mirrors the shape)" if self.flipped else "orientation kept"
+        top = self.regions[0].area_fraction if self.regions else 0.0
+        return (
+            f"{self.source.name or 'source'} -> {self.target.name or 'target'}: median score "
+            f"{np.median(self.score):.2f}, {len(self.regions)} problem region(s) covering "
+            f"{100 * self.problem_area:.1f}% (largest {100 * top:.1f}%), "
+            f"{100 * self.orientation:.0f}% of triangles reversed: {verdict}"
+        )
+
+    @property
+    def problem_area(self) -> float:
+        """Fraction of the source area inside a region."""
+        return float(sum(r.area_fraction for r in self.regions))
+
+    def to_dict(self) -> dict:
+        """Scalars for a table row (no per-vertex arrays)."""
+        out = {
+            "source": self.source.name,
+            "target": self.target.name,
+            "median_score": float(np.median(self.score)),
+            "mean_score": float(self.score.mean()),
+            "n_regions": len(self.regions),
+            "problem_area": self.problem_area,
+            "orientation": float(self.orientation),
+            "flipped": bool(self.flipped),
+        }
+        if self.reverse_orientation is not None:
+            out["reverse_orientation"] = float(self.reverse_orientation)
+        for name, values in self.components.items():
+            out[f"median_{name}"] = float(np.median(values))
+        return out
+
+    def to_frame(self):
+        """One row per region, as a pandas DataFrame (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("to_frame needs pandas: pip install pandas (or use to_dict / regions)") from None
+        return pd.DataFrame([r.to_dict() for r in self.regions])
+
+    def arrays(self) -> dict:
+        """Every per-vertex array, by name (for ``np.savez``)."""
+        out = {"score": self.score, "map": self.map, "region_labels": self.region_labels}
+        out.update({f"component_{k}": v for k, v in self.components.items()})
+        return out
+
+    def metadata(self) -> str:
+        return json.dumps({**self.to_dict(), "regions": [r.to_dict() for r in self.regions]})
+
+
+def _check_reverse(reverse, source, target):
+    if reverse is None:
+        return None
+    r = np.asarray(reverse)
+    if r.ndim != 1:
+        raise ValueError(f"reverse must be a 1-D map N -> M, got shape {r.shape}")
+    if r.size != target.n_vertices:
+        hint = (
+            " (that is the source's vertex count: it looks like a map M -> N; reverse needs one entry per target vertex)"
+            if r.size == source.n_vertices
+            else ""
+        )
+        raise ValueError(f"reverse has {r.size} entries but the target shape has {target.n_vertices} vertices{hint}")
+    return check_map(r, target.n_vertices, source.n_vertices, name="reverse map", warn_coverage=False)
+
+
+def _regions(source, t, score, components, analysis, mass):
+    smooth = _neighbour_average(source, score)
+    hot = smooth >= REGION_LEVEL
+    labels = np.full(source.n_vertices, -1, dtype=np.int64)
+    if not hot.any():
+        return [], labels
+    idx = np.flatnonzero(hot)
+    sub = source.graph[idx][:, idx]
+    _, comp = connected_components(sub, directed=False)
+    total = mass.sum()
+    ls2 = np.log(np.maximum(analysis.singular_values, 1e-12)) ** 2
+    energy = (analysis.source_functions**2) * ls2
+    found = []
+    for c in np.unique(comp):
+        verts = idx[comp == c]
+        frac = float(mass[verts].sum() / total)
+        if frac < REGION_MIN_AREA:
+            continue
+        contrib = {
+            name: SCORE_TERMS[name][0] * components[name][verts].mean() / SCORE_TERMS[name][1]
+            for name in components
+            if name in SCORE_TERMS
+        }
+        ind = int(np.argmax(energy[verts].mean(axis=0)))
+        found.append(
+            Region(
+                vertices=verts,
+                image=np.unique(t[verts]),
+                area_fraction=frac,
+                mean_score=float(score[verts].mean()),
+                dominant=max(contrib, key=contrib.get),
+                indicator=ind,
+                singular_value=float(analysis.singular_values[ind]),
+            )
+        )
+    found.sort(key=lambda r: -r.area_fraction * r.mean_score)
+    for i, r in enumerate(found):
+        labels[r.vertices] = i
+    return found, labels
+
+
+def diagnose_map(
+    source: ShapeLike,
+    target: ShapeLike,
+    t: ArrayLike,
+    *,
+    reverse: ArrayLike | None = None,
+    k: int = 30,
+    measure: MeasureLike = "area",
+    analysis: MapAnalysis | None = None,
+    cache: bool = True,
+    progress: bool | None = None,
+) -> MapDiagnosis:
+    """Score where a map ``T: M → N`` is likely wrong, without ground truth.
+
+    Parameters
+    ----------
+    source, target : Shape, mesh object, (vertices, faces) or path
+        M and N.
+    t : (n_source,) array_like of int
+        The map M → N.
+    reverse : (n_target,) array_like of int, optional
+        A map N → M (e.g. the same method run the other way); adds the
+        ``round_trip`` component and ``reverse_orientation``.
+    k : int
+        Scale of the indicator component (default 30).
+    measure : str, array or tuple
+        Measure of the indicator component, as in :func:`mapwidget.analyze_map`.
+    analysis : MapAnalysis, optional
+        Reuse an analysis of this map instead of computing one (its ``k`` and
+        measure are then used).
+    cache : bool
+        Use the on-disk cache for bases, signatures and anchor distances.
+    progress : bool, optional
+        Progress bars for the basis solves.
+
+    Returns
+    -------
+    MapDiagnosis
+    """
+    source = as_shape(source, "source")
+    target = as_shape(target, "target")
+    t = check_map(t, source.n_vertices, target.n_vertices)
+    rev = _check_reverse(reverse, source, target)
+    if analysis is None:
+        analysis = analyze_map(source, target, t, k=k, measure=measure, cache=cache, progress=progress)
+    elif analysis.map.shape != t.shape or np.any(analysis.map != t):
+        raise ValueError("analysis was made for another map; pass the analysis of t, or none")
+    ls2 = np.log(np.maximum(analysis.singular_values, 1e-12)) ** 2
+    components = {
+        "distortion": anchor_distortion(source, target, t, cache=cache),
+        "indicators": (analysis.source_functions**2) @ ls2,
+        "descriptor": _neighbour_average(source, descriptor_mismatch(source, target, t, cache=cache)),
+    }
+    reversed_, valid = triangle_orientation(source, target, t)
+    per_vertex = np.bincount(source.faces.ravel(), np.repeat(reversed_, 3), source.n_vertices)
+    counted = np.bincount(source.faces.ravel(), np.repeat(valid, 3), source.n_vertices)
+    components["flips"] = _neighbour_average(source, per_vertex / np.maximum(counted, 1))
+    orientation = float(reversed_.sum() / max(valid.sum(), 1))
+    reverse_orientation = None
+    if rev is not None:
+        back = rev[t]
+        components["round_trip"] = np.linalg.norm(source.vertices - source.vertices[back], axis=1) / np.sqrt(
+            source.area
+        )
+        r_rev, v_rev = triangle_orientation(target, source, rev)
+        reverse_orientation = float(r_rev.sum() / max(v_rev.sum(), 1))
+    scored = [name for name in SCORE_TERMS if name in components]
+    weight = sum(SCORE_TERMS[n][0] for n in scored)
+    score = sum(SCORE_TERMS[n][0] * components[n] / SCORE_TERMS[n][1] for n in scored) / weight
+    mass = source.voronoi_mass
+    regions, labels = _regions(source, t, score, components, analysis, mass)
+    both = orientation if reverse_orientation is None else 0.5 * (orientation + reverse_orientation)
+    return MapDiagnosis(
+        source=source,
+        target=target,
+        map=t,
+        score=score,
+        components=components,
+        regions=regions,
+        orientation=orientation,
+        flipped=bool(both > FLIP_LEVEL),
+        analysis=analysis,
+        reverse_orientation=reverse_orientation,
+        region_labels=labels,
+    )
+
+
+def region_summary(diagnosis: MapDiagnosis, n: int = 5) -> list[str]:
+    """The first ``n`` regions as readable lines."""
+    s, tg = diagnosis.source.name or "source", diagnosis.target.name or "target"
+    return [f"region {i + 1}: {r.describe(s, tg)}" for i, r in enumerate(diagnosis.regions[:n])]
