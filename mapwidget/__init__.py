@@ -15,10 +15,12 @@ from .analysis import (
     Indicators,
     MapAnalysis,
     analyze_collection,
+    analyze_fmap,
     analyze_map,
     reconstruction_error,
 )
 from .diagnosis import MapDiagnosis, Region, diagnose_map
+from .evaluation import compare_maps, evaluate, save_npz
 from .exceptions import MapWarning, MeshWarning
 from .fmap import functional_map, pullback
 from .io import as_shape, load_map, load_shape, load_vts, map_from_vts, save_map
@@ -38,7 +40,17 @@ from .spectrum import LaplaceBasis, hks, laplace_basis, vertex_measure
 
 __version__ = "0.2.0.dev0"
 
-_VIZ = {"MapInspector", "CollectionInspector", "plot_analysis", "plot_shapes", "plot_error_curves", "plot_diagnosis"}
+_VIZ = {
+    "MapInspector",
+    "CollectionInspector",
+    "CompareInspector",
+    "plot_analysis",
+    "plot_shapes",
+    "plot_error_curves",
+    "plot_diagnosis",
+    "save_ply",
+    "to_polyscope",
+}
 
 
 def __getattr__(name):
@@ -69,6 +81,7 @@ __all__ = [
     "functional_map",
     "pullback",
     "analyze_map",
+    "analyze_fmap",
     "MapAnalysis",
     "Indicators",
     "analyze_collection",
@@ -92,4 +105,10 @@ __all__ = [
     "plot_shapes",
     "plot_error_curves",
     "plot_diagnosis",
+    "compare_maps",
+    "evaluate",
+    "save_npz",
+    "save_ply",
+    "to_polyscope",
+    "CompareInspector",
 ]

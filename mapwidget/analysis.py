@@ -21,7 +21,7 @@ from .measures import DEFAULT_HKS_TIME, MeasureLike
 from .metrics import area_distortion, distance_unit, errors_at, orthogonality_error, truth_vertices
 from .shape import Shape, check_map
 from .solvers import parallel_calls, sign_flips
-from .spectrum import LaplaceBasis, laplace_basis
+from .spectrum import LaplaceBasis, as_basis, laplace_basis
 
 __all__ = [
     "MapAnalysis",
@@ -33,6 +33,10 @@ __all__ = [
     "default_k_source",
     "compute_bases",
     "OPERATORS",
+    "DIRECTIONS",
+    "CONVENTIONS",
+    "analyze_fmap",
+    "oriented",
 ]
 
 _FORMAT = "mapwidget.MapAnalysis/1"
@@ -150,7 +154,8 @@ class MapAnalysis:
     target_functions : (n_target, k) ndarray
         Column i is ``w_i = Φ_N V_i``.
     source_functions : (n_source, k) ndarray
-        Column i is the exact pull-back ``w_i ∘ T``.
+        Column i is the exact pull-back ``w_i ∘ T``; without a point map
+        (:func:`analyze_fmap`) its projection ``Φ_M C V_i``.
     measure : tuple of str
         Labels of the source and target measures.
     """
@@ -169,12 +174,22 @@ class MapAnalysis:
         _C_full=None,
         _checked=False,
     ):
-        self.source = as_shape(source, "source")
-        self.target = as_shape(target, "target")
-        # analyze_map has validated (and warned about) the map already
-        self.map = t if _checked else check_map(t, self.source.n_vertices, self.target.n_vertices, warn_coverage=False)
-        if source_basis.n_vertices != self.source.n_vertices or target_basis.n_vertices != self.target.n_vertices:
-            raise ValueError("the bases do not belong to the given shapes (vertex counts differ)")
+        # a functional map given as a matrix (analyze_fmap) may come without shapes or point map
+        self.source = None if source is None else as_shape(source, "source")
+        self.target = None if target is None else as_shape(target, "target")
+        if t is None:
+            if _C_full is None:
+                raise ValueError("MapAnalysis needs the point map t or the functional map (analyze_fmap)")
+            self.map = None
+        elif _checked:  # analyze_map has validated (and warned about) the map already
+            self.map = t
+        else:
+            self.map = check_map(t, source_basis.n_vertices, target_basis.n_vertices, warn_coverage=False)
+        for shape, basis, role in ((self.source, source_basis, "source"), (self.target, target_basis, "target")):
+            if shape is not None and basis.n_vertices != shape.n_vertices:
+                raise ValueError(
+                    f"the {role} basis has {basis.n_vertices} vertices but the {role} shape has {shape.n_vertices}"
+                )
         self.source_basis = source_basis
         self.target_basis = target_basis
         self.k = int(target_basis.k if k is None else k)
@@ -234,7 +249,13 @@ class MapAnalysis:
 
     @property
     def source_functions(self) -> np.ndarray:
-        return pullback(self.target_functions, self.map)
+        # documented under Attributes (a docstring here would describe it twice)
+        return self._pulled_back(self.V)
+
+    def _pulled_back(self, V):
+        if self.map is None:
+            return self.source_basis.eigenvectors @ (self._C_full[:, : V.shape[0]] @ V)
+        return pullback(self.target_basis.eigenvectors[:, : V.shape[0]] @ V, self.map)
 
     @property
     def projected_source_functions(self) -> np.ndarray:
@@ -258,7 +279,7 @@ class MapAnalysis:
             raise ValueError(f"indices must lie in -{self.k}..{self.k - 1} (k={self.k}), got {indices!r}")
         idx = idx % self.k
         w = self.target_basis.eigenvectors[:, : self.V.shape[0]] @ self.V[:, idx]
-        return Indicators(idx, self.singular_values[idx], w, pullback(w, self.map))
+        return Indicators(idx, self.singular_values[idx], w, self._pulled_back(self.V[:, idx]))
 
     def _check_r(self, r: int) -> int:
         if not 1 <= int(r) <= self.k:
@@ -335,7 +356,7 @@ class MapAnalysis:
         phi_m = self.source_basis.eigenvectors
         if vertices is not None:
             vertices = np.asarray(vertices, dtype=np.int64)
-            n = self.source.n_vertices
+            n = self.source_basis.n_vertices
             if vertices.ndim != 1:
                 raise ValueError(f"vertices must be a 1-D array of source vertex indices, got shape {vertices.shape}")
             bad = vertices[(vertices < 0) | (vertices >= n)]
@@ -355,15 +376,20 @@ class MapAnalysis:
     # -- classic measures ------------------------------------------------------
     def area_distortion(self) -> np.ndarray:
         """Naive per-vertex ratio ``μ_M(x) / μ_N(T(x))`` (paper Fig. 2c), ``(n_source,)``."""
+        self._need_map("area_distortion")
         return area_distortion(self.source_basis.mass, self.target_basis.mass, self.map)
 
     def orthogonality_error(self) -> float:
         """``‖CᵀC − I‖_F``: zero exactly when the map is measure preserving at this scale."""
         return orthogonality_error(self.C)
 
+    def _need_map(self, what):
+        if self.map is None:
+            raise ValueError(f"{what} needs the point-to-point map; this analysis was made from a functional map")
+
     def __repr__(self):
         s = self.singular_values
-        name = lambda sh: sh.name or f"{sh.n_vertices} vertices"
+        name = lambda sh: "functional map" if sh is None else (sh.name or f"{sh.n_vertices} vertices")  # noqa: E731
         return (
             f"MapAnalysis({name(self.source)} -> {name(self.target)}, k={self.k}, "
             f"k_source={self.k_source}, {'' if self.operator == 'area' else self.operator + ', '}"
@@ -373,6 +399,9 @@ class MapAnalysis:
     # -- persistence -----------------------------------------------------------
     def save(self, path: str | os.PathLike) -> None:
         """Write everything to a ``.npz`` file; :meth:`load` restores it exactly."""
+        self._need_map("save")
+        if self.source is None or self.target is None:
+            raise ValueError("save needs both shapes; pass source= and target= to analyze_fmap")
         meta = {
             "format": _FORMAT,
             "k": self.k,
@@ -440,6 +469,7 @@ def analyze_map(
     k_source: int | None = None,
     measure: MeasureLike = "area",
     operator: str = "area",
+    direction: str = "forward",
     normalize: bool = True,
     hks_time: float = DEFAULT_HKS_TIME,
     solver: str = "auto",
@@ -472,6 +502,12 @@ def analyze_map(
         energies, so its leading functions mark where the map distorts angles
         (a conformal map scores 1 everywhere however it changes area). See
         :data:`OPERATORS`.
+    direction : {"forward", "backward"}
+        Which way ``t`` goes; see :data:`DIRECTIONS`. ``"backward"``: ``t`` has
+        one entry per *target* vertex holding a source vertex (pyFM's
+        ``p2p_21`` for ``FunctionalMapping(source, target)``). The analysis is
+        then of that map, so ``analysis.source`` is the given target: the
+        method analyses a map in the direction it pulls functions back.
     normalize : bool
         Scale each measure to total mass 1 (default).
     hks_time : float
@@ -489,7 +525,7 @@ def analyze_map(
     """
     source = as_shape(source, "source")
     target = as_shape(target, "target")
-    t = check_map(t, source.n_vertices, target.n_vertices)
+    source, target, t = oriented(source, target, t, direction)
     if operator not in OPERATORS:
         raise ValueError(f"operator must be one of {sorted(OPERATORS)}, got {operator!r}")
     k = _check_k(k, target, extra=int(operator == "conformal"))
@@ -518,6 +554,147 @@ def analyze_map(
         operator=operator,
         _checked=True,
     )
+
+
+#: The ``convention`` values of :func:`analyze_fmap`: what a given matrix C means.
+CONVENTIONS = {
+    "pullback": "mapwidget: C has shape (source_basis.k, target_basis.k) and sends coefficients of a function "
+    "on the target to those of its pull-back on the source, for a point map source -> target",
+    "pyfm": "pyFM's FM_12: C has shape (target_basis.k, source_basis.k) and sends functions on shape 1 "
+    "(source_basis) to shape 2 (target_basis); it is the pull-back of pyFM's p2p_21 (shape 2 -> shape 1), "
+    "so the analysis is of that map, with source and target swapped",
+}
+
+
+def analyze_fmap(
+    C: ArrayLike,
+    source_basis: object,
+    target_basis: object,
+    *,
+    convention: str = "pullback",
+    k: int | None = None,
+    normalize: bool = True,
+    source: ShapeLike | None = None,
+    target: ShapeLike | None = None,
+    operator: str = "area",
+) -> MapAnalysis:
+    """Analyse a functional map given as a matrix (from pyFM, geomfum or a network).
+
+    Parameters
+    ----------
+    C : 2-D array_like
+        The functional map, in the ``convention`` stated (see :data:`CONVENTIONS`):
+
+        ============ ====================================== ==============================
+        convention   C's shape                              C sends functions
+        ============ ====================================== ==============================
+        "pullback"   (source_basis.k, target_basis.k)       target → source (mapwidget)
+        "pyfm"       (target_basis.k, source_basis.k)       source → target (pyFM FM_12)
+        ============ ====================================== ==============================
+
+        Either way the matrix is the pull-back of a point map in the opposite
+        direction of the functions, and the analysis is that point map's: for
+        ``"pyfm"`` ``analysis.source`` is shape 2 (``target_basis``).
+    source_basis, target_basis : LaplaceBasis, pyFM TriMesh or (eigenvalues, eigenvectors, mass)
+        The bases C is written in (see :func:`mapwidget.spectrum.as_basis`). A
+        basis with more functions than C uses is truncated.
+    k : int, optional
+        Scale: use the first k functions of the side C pulls back from; default all.
+    normalize : bool
+        Scale C as if both measures had total mass 1 (mapwidget's default), so
+        that an area-preserving map between shapes of different size has s = 1:
+        ``C · sqrt(mass_from.sum() / mass_to.sum())``. With masses already of
+        total 1 this changes nothing.
+    source, target : Shape-like, optional
+        The shapes (named as in the convention), for figures and the inspector.
+    operator : {"area", "conformal"}
+        As in :func:`analyze_map`.
+
+    Returns
+    -------
+    MapAnalysis
+        Without a point map: ``source_functions`` are the projections
+        ``Φ_M C V_i``, and :meth:`MapAnalysis.area_distortion` is unavailable.
+    """
+    if convention not in CONVENTIONS:
+        raise ValueError(f"convention must be one of {sorted(CONVENTIONS)}, got {convention!r}")
+    C = np.asarray(C, dtype=np.float64)
+    if C.ndim != 2:
+        raise ValueError(f"C must be a 2-D matrix, got shape {C.shape}")
+    first = as_basis(source_basis, "source_basis")
+    second = as_basis(target_basis, "target_basis")
+    if convention == "pyfm":  # FM_12 pulls back along shape 2 -> shape 1
+        first, second = second, first
+        source, target = target, source
+    need = (first.k, second.k)
+    if C.shape[0] > need[0] or C.shape[1] > need[1]:
+        named = (
+            f"(source_basis.k, target_basis.k) = ({need[0]}, {need[1]})"
+            if convention == "pullback"
+            else f"(target_basis.k, source_basis.k) = ({need[0]}, {need[1]})"
+        )
+        hint = ""
+        if C.shape[::-1][0] <= need[0] and C.shape[::-1][1] <= need[1] and C.shape[0] != C.shape[1]:
+            other = "pyfm" if convention == "pullback" else "pullback"
+            hint = f"; its transpose fits: is it in the {other!r} convention?"
+        raise ValueError(
+            f"C has shape {C.shape}, but in the {convention!r} convention it must be at most {named}{hint}"
+        )
+    first, second = first.truncate(C.shape[0]), second.truncate(C.shape[1])
+    if normalize:
+        C = C * np.sqrt(second.mass.sum() / first.mass.sum())
+        first = LaplaceBasis(
+            first.eigenvalues,
+            first.eigenvectors * np.sqrt(first.mass.sum()),
+            first.mass / first.mass.sum(),
+            first.solver,
+        )
+        second = LaplaceBasis(
+            second.eigenvalues,
+            second.eigenvectors * np.sqrt(second.mass.sum()),
+            second.mass / second.mass.sum(),
+            second.solver,
+        )
+    k = C.shape[1] - (operator == "conformal") if k is None else _check_k(k, second, extra=int(operator == "conformal"))
+    return MapAnalysis(source, target, None, first, second, k=k, operator=operator, _C_full=C)
+
+
+#: The ``direction`` values of :func:`analyze_map` and :func:`mapwidget.compare_maps`.
+DIRECTIONS = {
+    "forward": "t has one entry per source vertex, a target vertex: T maps source -> target (mapwidget's convention)",
+    "backward": "t has one entry per target vertex, a source vertex: T maps target -> source (pyFM's p2p_21); "
+    "the analysis is of that map, with source and target swapped",
+}
+
+
+def oriented(source: Shape, target: Shape, t: ArrayLike, direction: str) -> tuple[Shape, Shape, np.ndarray]:
+    """``(source, target, t)`` of the map in the direction it pulls functions back, validated.
+
+    A map whose length fits neither shape gets one error naming both counts;
+    one that fits only the other direction is told to pass ``direction``.
+    """
+    if direction not in DIRECTIONS:
+        raise ValueError(f"direction must be one of {sorted(DIRECTIONS)}, got {direction!r}")
+    n = np.asarray(t).size
+    if n not in (source.n_vertices, target.n_vertices):
+        raise ValueError(
+            f"map has {n} entries but the source shape has {source.n_vertices} vertices and the target "
+            f"{target.n_vertices}: it fits neither direction (a map has one entry per vertex of the shape it starts on)"
+        )
+    if direction == "backward":
+        if n != target.n_vertices:
+            raise ValueError(
+                f"direction='backward' needs one entry per target vertex ({target.n_vertices}), but the map has "
+                f"{n}, as many as the source has vertices: it goes source -> target; use direction='forward'"
+            )
+        return target, source, check_map(t, target.n_vertices, source.n_vertices, name="map (target -> source)")
+    if n != source.n_vertices:
+        raise ValueError(
+            f"map has {n} entries but the source shape has {source.n_vertices} vertices; it has one entry per "
+            f"target vertex ({target.n_vertices}): if it maps target -> source (like pyFM's p2p_21), "
+            "pass direction='backward'"
+        )
+    return source, target, check_map(t, source.n_vertices, target.n_vertices)
 
 
 def _check_k(k, target, extra=0):

@@ -1,4 +1,4 @@
-"""Command line: ``mapwidget demo``, ``mapwidget analyze`` and ``mapwidget diagnose``.
+"""Command line: ``mapwidget demo``, ``analyze``, ``diagnose`` and ``evaluate``.
 
 The command is an application on top of the engine; it imports the figure
 code of :mod:`mapwidget.viz` only when ``--output`` asks for a figure, since
@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import base64
+import csv
 import html
 import io
 import os
@@ -21,6 +22,7 @@ import numpy as np
 from . import datasets
 from .analysis import analyze_map
 from .diagnosis import diagnose_map, region_summary
+from .evaluation import ROW_FIELDS, evaluate, rank_correlation, read_pairs
 from .io import load_map, load_shape, map_from_vts
 from .measures import MEASURES
 from .metrics import detection_auc, error_curve
@@ -33,6 +35,7 @@ examples:
   mapwidget analyze lion.off cat.off lion2cat.txt --k 30 --output lion2cat.png
   mapwidget analyze A.off B.off A_B.map --base 1 --measure hks --save A_B.npz
   mapwidget diagnose A.off B.off A_B.map --base 1 --truth A.vts B.vts --output report.html
+  mapwidget evaluate pairs.csv --output results --jobs 2
 """
 
 # the engine's messages name its parameters (base=1); on the command line the
@@ -260,6 +263,66 @@ def _diagnose(args):
     return 0
 
 
+SUMMARY_FIELDS = ("line", "source", "target", "map", "status", "error", *ROW_FIELDS)
+
+
+def _write_summary(path, rows):
+    tmp = f"{path}.partial"
+    with open(tmp, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.DictWriter(fh, fieldnames=SUMMARY_FIELDS, extrasaction="ignore")
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: ("" if row.get(k) is None else row[k]) for k in SUMMARY_FIELDS})
+    os.replace(tmp, path)
+
+
+def _evaluate(args):
+    out = os.path.abspath(args.output)
+    parent = os.path.dirname(out)
+    if not os.path.isdir(parent):
+        raise ValueError(f"--output {args.output}: the folder {parent} does not exist")
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise ValueError(f"--output {args.output} is a file; give a folder for summary.csv and report.html")
+    if not args.no_report:
+        _check_figure_path(os.path.join(parent, "report.png"))
+    rows = read_pairs(args.pairs)  # a missing file or bad header stops here, before any work
+    os.makedirs(out, exist_ok=True)
+    jobs = args.jobs
+    if args.scheduler:
+        import joblib
+
+        try:
+            from distributed import Client
+        except ImportError:
+            raise ValueError("--scheduler needs Dask's distributed: pip install distributed") from None
+        with Client(args.scheduler), joblib.parallel_config(backend="dask"):
+            results, thumbnails = evaluate(rows, k=args.k, n_jobs=-1, cache=not args.no_cache, progress=not args.quiet)
+    else:
+        results, thumbnails = evaluate(rows, k=args.k, n_jobs=jobs, cache=not args.no_cache, progress=not args.quiet)
+    _write_summary(os.path.join(out, "summary.csv"), results)
+    failed = [r for r in results if r["status"] != "ok"]
+    for r in failed:
+        print(f"failed: {r['error']}", file=sys.stderr)
+    ranked = sorted((r for r in results if r["status"] == "ok"), key=lambda r: r["median_score"])
+    print(f"{len(results) - len(failed)} of {len(results)} maps evaluated; {len(failed)} failed")
+    for i, r in enumerate(ranked[:10], start=1):
+        truth = "" if r["mean_error"] is None else f", true mean error {r['mean_error']:.4f}"
+        print(f"  {i:2d}. {os.path.basename(r['map'])}: median score {r['median_score']:.2f}{truth}")
+    rho = rank_correlation(results)
+    if rho is not None:
+        print(f"rank correlation of the median score with the true mean error: {rho:.3f}")
+    print(f"summary written to {os.path.join(args.output, 'summary.csv')}")
+    if not args.no_report:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from .viz.report import write_report
+
+        write_report(os.path.join(out, "report.html"), results, thumbnails, title=f"mapwidget evaluate {args.pairs}")
+        print(f"report written to {os.path.join(args.output, 'report.html')}")
+    return 1 if failed else 0
+
+
 def build_parser():
     fmt = argparse.ArgumentDefaultsHelpFormatter
     p = argparse.ArgumentParser(
@@ -331,6 +394,23 @@ def build_parser():
     g.add_argument("--no-cache", action="store_true", help="do not read or write the cache")
     g.add_argument("--quiet", action="store_true", help="no progress bars")
     g.set_defaults(func=_diagnose)
+    e = sub.add_parser(
+        "evaluate",
+        help="evaluate a dataset of maps listed in a CSV into summary.csv and report.html",
+        formatter_class=fmt,
+        epilog="example: mapwidget evaluate pairs.csv --output results --jobs 2\n"
+        "the CSV has columns source,target,map and optional base,truth_source,truth_target; "
+        "paths are relative to the CSV. Exit status 1 when a row failed (it is listed in summary.csv).",
+    )
+    e.add_argument("pairs", help="CSV of pairs: source,target,map[,base,truth_source,truth_target]")
+    e.add_argument("--output", "-o", required=True, help="folder for summary.csv and report.html")
+    e.add_argument("--k", type=int, default=30, help="scale of the analysis")
+    e.add_argument("--jobs", type=int, default=1, help="maps evaluated at once (joblib; -1 = all cores)")
+    e.add_argument("--scheduler", help="address of a Dask scheduler: evaluate on that cluster")
+    e.add_argument("--no-report", action="store_true", help="write summary.csv only")
+    e.add_argument("--no-cache", action="store_true", help="do not read or write the cache")
+    e.add_argument("--quiet", action="store_true", help="no progress bars")
+    e.set_defaults(func=_evaluate)
     return p
 
 

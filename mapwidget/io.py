@@ -181,6 +181,10 @@ def as_shape(obj: object, role: str = "shape") -> Shape:
         meta = getattr(obj, "metadata", None)
         if isinstance(meta, dict):
             name = meta.get("file_name") or meta.get("name")
+        # pyFM's TriMesh and geomfum's meshes keep it in `name`
+        value = getattr(obj, "name", None) if name is None else None
+        if isinstance(value, str) and value:
+            name = value
         return Shape(np.asarray(obj.vertices), np.asarray(obj.faces), name=name)
     if isinstance(obj, (tuple, list)) and len(obj) == 2:
         return Shape(obj[0], obj[1])

@@ -20,7 +20,7 @@ from .measures import DEFAULT_HKS_TIME, HKS_K, MeasureLike, heat_kernel_signatur
 from .progress import progress_bar
 from .solvers import max_k, residuals, resolve_solver, solve_eigenproblem
 
-__all__ = ["LaplaceBasis", "laplace_basis", "vertex_measure", "hks"]
+__all__ = ["as_basis", "LaplaceBasis", "laplace_basis", "vertex_measure", "hks"]
 
 #: Bumped whenever a change to the solvers changes cached results.
 CACHE_VERSION = 3
@@ -79,6 +79,63 @@ class LaplaceBasis:
     def residuals(self, stiffness):
         """``‖Wφ − λFφ‖ / (‖Fφ‖ max(1, λ))`` for each pair, ``(k,)`` ndarray."""
         return residuals(stiffness, self.mass, self.eigenvalues, self.eigenvectors)
+
+
+def as_basis(obj: object, role: str = "basis") -> LaplaceBasis:
+    """Coerce a basis given by another library into a :class:`LaplaceBasis`.
+
+    Parameters
+    ----------
+    obj : LaplaceBasis, mesh object or tuple
+        A LaplaceBasis; an ``(eigenvalues, eigenvectors, mass)`` tuple; or any
+        object with ``eigenvalues``, ``eigenvectors`` and a vertex measure as
+        ``mass`` or ``vertex_areas`` (pyFM's ``TriMesh`` after ``process()``),
+        read by those attributes only.
+    role : str
+        Used in error messages.
+
+    Returns
+    -------
+    LaplaceBasis
+        The eigenvectors must be orthonormal under the mass; that is checked.
+    """
+    if isinstance(obj, LaplaceBasis):
+        return obj
+    if isinstance(obj, (tuple, list)) and len(obj) == 3:
+        evals, evecs, mass = obj
+    elif hasattr(obj, "eigenvectors") and hasattr(obj, "eigenvalues"):
+        evals, evecs = obj.eigenvalues, obj.eigenvectors
+        mass = getattr(obj, "mass", None)
+        if mass is None:
+            mass = getattr(obj, "vertex_areas", None)
+        if mass is None:
+            raise ValueError(f"{role} has eigenvectors but no vertex measure (a `mass` or `vertex_areas` attribute)")
+    else:
+        raise TypeError(
+            f"{role} must be a LaplaceBasis, an (eigenvalues, eigenvectors, mass) tuple or an object with "
+            f"eigenvalues, eigenvectors and vertex_areas (pyFM's TriMesh after process()), got {type(obj).__name__}"
+        )
+    if evecs is None or evals is None:
+        raise ValueError(f"{role} has no eigenpairs yet (for a pyFM TriMesh, call mesh.process(k) first)")
+    evals = np.asarray(evals, dtype=np.float64).ravel()
+    evecs = np.asarray(evecs, dtype=np.float64)
+    mass = np.asarray(mass.diagonal() if hasattr(mass, "diagonal") and getattr(mass, "ndim", 1) == 2 else mass)
+    mass = np.asarray(mass, dtype=np.float64).ravel()
+    if evecs.ndim != 2 or evecs.shape[1] != evals.size or evecs.shape[0] != mass.size:
+        raise ValueError(
+            f"{role}: eigenvectors have shape {evecs.shape}, eigenvalues {evals.shape} and the mass {mass.shape}; "
+            "expected (n_vertices, k), (k,) and (n_vertices,)"
+        )
+    if not np.all(mass > 0):
+        raise ValueError(f"{role}: the vertex measure must be positive, found {mass.min():.3g}")
+    basis = LaplaceBasis(evals, evecs, mass, solver="external")
+    err = basis.orthonormality_error()
+    if err > 1e-6:
+        raise ValueError(
+            f"{role}: the eigenvectors are not orthonormal under the given mass (max |ΦᵀFΦ − I| = {err:.2g}); "
+            "pass the measure they were computed with"
+        )
+    return basis
 
 
 def laplace_basis(

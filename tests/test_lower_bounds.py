@@ -20,6 +20,7 @@ ENGINE_TESTS = [
     "test_metrics.py",
     "test_io.py",
     "test_bad_input.py",
+    "test_diagnosis.py",
 ]
 
 

@@ -16,11 +16,13 @@ DATA_NOTEBOOKS = [p for p in NOTEBOOKS if json.loads(p.read_text())["metadata"].
 
 
 def test_the_data_notebooks_are_marked():
-    # every notebook that reads $MAPWIDGET_DATA for its main pair says so in its metadata
-    def source(p):
-        return "".join("".join(c["source"]) for c in json.loads(p.read_text())["cells"])
+    # every notebook that reads $MAPWIDGET_DATA for its main pair (in its first
+    # code cell) says so in its metadata
+    def first_code(p):
+        cells = json.loads(p.read_text())["cells"]
+        return "".join(next(c["source"] for c in cells if c["cell_type"] == "code"))
 
-    reads = {p.name for p in NOTEBOOKS if 'data_path("sumner"' in source(p)}
+    reads = {p.name for p in NOTEBOOKS if "data_path(" in first_code(p)}
     assert reads and reads == {p.name for p in DATA_NOTEBOOKS}
 
 

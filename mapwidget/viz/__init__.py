@@ -3,13 +3,24 @@
 Depends on the engine; the engine never imports from here.
 """
 
+from .export import save_ply, to_polyscope
 from .static import plot_analysis, plot_diagnosis, plot_error_curves, plot_shapes
 
-__all__ = ["plot_analysis", "plot_shapes", "plot_error_curves", "plot_diagnosis", "MapInspector", "CollectionInspector"]
+__all__ = [
+    "plot_analysis",
+    "plot_shapes",
+    "plot_error_curves",
+    "plot_diagnosis",
+    "save_ply",
+    "to_polyscope",
+    "CompareInspector",
+    "MapInspector",
+    "CollectionInspector",
+]
 
 
 def __getattr__(name):
-    if name in ("MapInspector", "CollectionInspector"):
+    if name in ("MapInspector", "CollectionInspector", "CompareInspector"):
         from . import inspector
 
         return getattr(inspector, name)

@@ -24,7 +24,7 @@ from .plot import SingularValuePlot, agg_figure, canvas_png, colorbar_png
 from .scene import ShapeView
 from .static import plot_analysis, plot_diagnosis, score_range
 
-__all__ = ["MapInspector", "CollectionInspector"]
+__all__ = ["MapInspector", "CollectionInspector", "CompareInspector"]
 
 CMAPS = ("RdBu_r", "coolwarm", "viridis", "magma", "PiYG")
 
@@ -559,3 +559,120 @@ def _bar_png(norms, selected, names, j, width=360, height=260):
     fig.tight_layout()
     canvas.draw()
     return canvas_png(canvas)
+
+
+class CompareInspector(_Widgets):
+    """2–4 maps of one pair side by side, under one colour scale (issue #11).
+
+    Each column is one map: its source on top, the target below. The views:
+    ``indicators`` (indicator i of each map's own analysis, w∘T and w),
+    ``score`` (each map's diagnosis score on the source; the target shows the
+    mean score of the vertices mapped there) and ``regions`` (problem regions
+    and their images). One colour range covers every column.
+
+    Parameters
+    ----------
+    source, target : Shape-like
+    maps : mapping of str to (n_source,) int array
+        Two to four maps source → target, by name.
+    k : int
+        Scale of the analyses and diagnoses.
+    width, height : int
+        Size of each canvas.
+    """
+
+    VIEWS = ("indicators", "score", "regions")
+
+    def __init__(self, source, target, maps, k=30, width=260, height=220, cmap=DEFAULT_CMAP):
+        import ipywidgets as w
+
+        maps = dict(maps)
+        if not 2 <= len(maps) <= 4:
+            raise ValueError(f"CompareInspector shows 2 to 4 maps side by side, got {len(maps)}")
+        self.names = [str(n) for n in maps]
+        self.diagnoses = [diagnose_map(source, target, t, k=k, progress=False) for t in maps.values()]
+        first = self.diagnoses[0]
+        self.cmap = cmap
+        self.source_views = [ShapeView(first.source, width, height) for _ in self.names]
+        self.target_views = [ShapeView(first.target, width, height) for _ in self.names]
+        self.view = w.ToggleButtons(options=list(self.VIEWS), value="indicators", description="view")
+        self.index = w.IntSlider(value=1, min=1, max=k, description="indicator", continuous_update=False)
+        self.end = w.ToggleButtons(options=["stretch", "shrink"], value="stretch", description="end")
+        self.colorbar = w.Image(format="png", layout=w.Layout(width=f"{min(2 * width, 520)}px", height="18px"))
+        self.colorbar_label = w.HTML()
+        self.readouts = [w.HTML(layout=w.Layout(width=f"{width}px")) for _ in self.names]
+        self.status = w.HTML()
+        for control in (self.view, self.index, self.end):
+            control.observe(self._guard(self._redraw), names="value")
+        columns = [
+            w.VBox([w.HTML(f"<b>{html.escape(name)}</b>"), sv.renderer, tv.renderer, readout])
+            for name, sv, tv, readout in zip(self.names, self.source_views, self.target_views, self.readouts)
+        ]
+        self.widget = w.VBox(
+            [
+                w.HBox(columns),
+                w.HBox([self.colorbar, self.colorbar_label], layout=w.Layout(align_items="center")),
+                w.HBox([self.view, self.end]),
+                self.index,
+                self.status,
+            ]
+        )
+        self._redraw()
+
+    def __repr__(self):
+        return f"<CompareInspector {len(self.names)} maps: {', '.join(self.names)}; {self.view.value}>"
+
+    def _position(self, analysis):
+        i = self.index.value - 1
+        return i if self.end.value == "stretch" else analysis.k - 1 - i
+
+    def current_values(self):
+        """Per map, the (source, target) values of the current view (None for regions)."""
+        out = []
+        for d in self.diagnoses:
+            if self.view.value == "indicators":
+                shown = d.analysis.indicators(self._position(d.analysis))
+                out.append((shown.source_functions[:, 0], shown.target_functions[:, 0]))
+            elif self.view.value == "score":
+                hits = np.bincount(d.map, minlength=d.target.n_vertices)
+                pushed = np.bincount(d.map, d.score, minlength=d.target.n_vertices) / np.maximum(hits, 1)
+                out.append((d.score, pushed))
+            else:
+                out.append(None)
+        return out
+
+    def _redraw(self, change=None):
+        values = self.current_values()
+        view = self.view.value
+        if view == "regions":
+            self.colorbar.layout.visibility = "hidden"
+            self.colorbar_label.value = "regions in distinct colours; their images on the target in the same colours"
+        else:
+            if view == "indicators":
+                lo, hi = shared_range(*[v for pair in values for v in pair])
+                cmap, label = self.cmap, "indicator values, one scale for every map"
+            else:
+                lo, hi = score_range(np.concatenate([pair[0] for pair in values]))
+                cmap, label = SCORE_CMAP, "diagnosis score, one scale for every map"
+            self.colorbar.value = colorbar_png(cmap)
+            self.colorbar.layout.visibility = "visible"
+            self.colorbar_label.value = f"{lo:.3g} … {hi:.3g}: {label}"
+        for d, pair, sv, tv, readout in zip(
+            self.diagnoses, values, self.source_views, self.target_views, self.readouts
+        ):
+            if view == "regions":
+                shown = min(len(d.regions), len(REGION_PALETTE))
+                target_labels = np.full(d.target.n_vertices, -1)
+                for i in range(shown - 1, -1, -1):
+                    target_labels[d.regions[i].image] = i
+                sv.set_colors(region_rgb(d.region_labels, shown))
+                tv.set_colors(region_rgb(target_labels, shown))
+            else:
+                sv.set_colors(to_rgb(pair[0], lo, hi, cmap))
+                tv.set_colors(to_rgb(pair[1], lo, hi, cmap))
+            j = self._position(d.analysis)
+            verdict = "FLIPPED" if d.flipped else "orientation kept"
+            readout.value = (
+                f"s<sub>{j + 1}</sub> = {d.analysis.singular_values[j]:.3f}; median score {np.median(d.score):.2f}<br>"
+                f"{len(d.regions)} region(s), {100 * d.problem_area:.1f}% of the source; {verdict}"
+            )

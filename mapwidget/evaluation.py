@@ -1,0 +1,322 @@
+"""Many maps at once: compare the maps of one pair, evaluate a dataset of pairs (issue #11).
+
+:func:`compare_maps` gives one row per map of one shape pair; :func:`evaluate`
+reads a CSV of pairs (``source,target,map`` and optional ``base``,
+``truth_source``, ``truth_target``), analyses and diagnoses each row, and
+returns the rows with, per row, either the numbers or why it failed. The
+command ``mapwidget evaluate`` writes them to ``summary.csv`` and a report.
+
+Row fields (:data:`ROW_FIELDS`): ``s_max`` and ``s_min`` (largest and
+smallest singular value at k), ``orthogonality`` (‖CᵀC − I‖_F), ``coverage``
+(share of the target's area the map reaches), ``median_score``,
+``problem_area``, ``n_regions``, ``orientation``, ``flipped`` (from
+:func:`mapwidget.diagnose_map`), and with ground truth ``mean_error`` and
+``curve_auc`` (:func:`mapwidget.error_curve`).
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .analysis import MapAnalysis
+from .diagnosis import MapDiagnosis, diagnose_map
+from .io import ShapeLike, as_shape, load_map, load_shape, map_from_vts
+from .metrics import coverage, error_curve, orthogonality_error
+from .progress import progress_bar
+from .solvers import parallel_calls
+
+__all__ = ["compare_maps", "evaluate", "read_pairs", "save_npz", "ROW_FIELDS", "PAIR_COLUMNS", "rank_correlation"]
+
+#: Columns of a pairs CSV: required, then optional.
+PAIR_COLUMNS = (("source", "target", "map"), ("base", "truth_source", "truth_target"))
+#: Fields of each row of :func:`compare_maps` and :func:`evaluate`.
+ROW_FIELDS = (
+    "s_max",
+    "s_min",
+    "orthogonality",
+    "coverage",
+    "median_score",
+    "problem_area",
+    "n_regions",
+    "orientation",
+    "flipped",
+    "mean_error",
+    "curve_auc",
+)
+
+
+def _table(rows):
+    """A pandas DataFrame when pandas is installed, else the list of dicts itself."""
+    try:
+        import pandas as pd
+    except ImportError:
+        return rows
+    return pd.DataFrame(rows)
+
+
+def map_row(
+    source: ShapeLike,
+    target: ShapeLike,
+    t: ArrayLike,
+    t_true: ArrayLike | None = None,
+    mask: ArrayLike | None = None,
+    *,
+    k: int = 30,
+    cache: bool = True,
+) -> tuple[dict, MapAnalysis, MapDiagnosis]:
+    """The row fields of one map, with the analysis and diagnosis they came from."""
+    d = diagnose_map(source, target, t, k=k, cache=cache, progress=False)
+    a = d.analysis
+    row = {
+        "s_max": float(a.singular_values[0]),
+        "s_min": float(a.singular_values[-1]),
+        "orthogonality": orthogonality_error(a.C),
+        "coverage": coverage(d.map, d.target),
+        "median_score": float(np.median(d.score)),
+        "problem_area": d.problem_area,
+        "n_regions": len(d.regions),
+        "orientation": d.orientation,
+        "flipped": d.flipped,
+        "mean_error": None,
+        "curve_auc": None,
+    }
+    if t_true is not None:
+        curve = error_curve(d.target, d.map, t_true, mask=mask)
+        row["mean_error"] = curve.mean_error
+        row["curve_auc"] = curve.auc
+    return row, a, d
+
+
+def compare_maps(
+    source: ShapeLike,
+    target: ShapeLike,
+    maps: Mapping[str, ArrayLike],
+    t_true: ArrayLike | None = None,
+    *,
+    mask: ArrayLike | None = None,
+    k: int = 30,
+    cache: bool = True,
+):
+    """One row per map of one pair: indicators, diagnosis and, with truth, the error curve.
+
+    Parameters
+    ----------
+    source, target : Shape-like
+    maps : mapping of str to (n_source,) int array
+        The maps source → target, by name.
+    t_true, mask : (n_source,) arrays, optional
+        Ground truth (e.g. from :func:`mapwidget.map_from_vts`).
+    k : int
+        Scale of the analysis and of the diagnosis' indicator signal.
+
+    Returns
+    -------
+    pandas.DataFrame, or a list of dicts without pandas
+        One row per map, in the order given: ``name`` and :data:`ROW_FIELDS`.
+        ``len()`` is the number of maps either way.
+    """
+    source = as_shape(source, "source")
+    target = as_shape(target, "target")
+    maps = dict(maps)
+    if not maps:
+        raise ValueError("compare_maps needs at least one {name: map} entry")
+    rows = []
+    for name, t in maps.items():
+        try:
+            row = map_row(source, target, t, t_true, mask, k=k, cache=cache)[0]
+        except ValueError as exc:
+            raise ValueError(f"map {name!r}: {exc}") from None
+        rows.append({"name": str(name), **row})
+    return _table(rows)
+
+
+def read_pairs(path: str | os.PathLike) -> list[dict]:
+    """Rows of a pairs CSV, with paths resolved against the CSV's folder.
+
+    Raises
+    ------
+    ValueError
+        A missing file, a header without the required columns, an unknown
+        column or a bad ``base``: one line naming the file and the line.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{path}: no such pairs file")
+    required, optional = PAIR_COLUMNS
+    with open(path, newline="", encoding="utf-8") as fh:
+        reader = csv.DictReader(fh)
+        header = [h.strip() for h in (reader.fieldnames or [])]
+        missing = [c for c in required if c not in header]
+        if missing:
+            raise ValueError(
+                f"{path}, line 1: the header lacks column(s) {', '.join(missing)}; it needs "
+                f"{', '.join(required)} (optional: {', '.join(optional)}), got {', '.join(header) or 'nothing'}"
+            )
+        unknown = [c for c in header if c not in required + optional]
+        if unknown:
+            raise ValueError(
+                f"{path}, line 1: unknown column(s) {', '.join(unknown)}; allowed: {', '.join(required + optional)}"
+            )
+        rows = []
+        for line, raw in enumerate(reader, start=2):
+            row = {k.strip(): (v or "").strip() for k, v in raw.items() if k is not None}
+            if not any(row.values()):
+                continue
+            rows.append(_pair_row(path, line, row))
+    if not rows:
+        raise ValueError(f"{path}: the pairs file has a header but no rows")
+    return rows
+
+
+def _pair_row(path, line, row):
+    folder = path.parent
+    out = {"line": line, "pairs_file": str(path)}
+    for c in PAIR_COLUMNS[0]:
+        if not row.get(c):
+            return {**out, "error": f"{path}, line {line}: the {c!r} field is empty"}
+        out[c] = str(folder / row[c])
+    base = row.get("base") or "0"
+    if base not in ("0", "1"):
+        return {**out, "error": f"{path}, line {line}: base must be 0 or 1, got {base!r}"}
+    out["base"] = int(base)
+    truth = [row.get("truth_source"), row.get("truth_target")]
+    if any(truth) and not all(truth):
+        return {**out, "error": f"{path}, line {line}: give both truth_source and truth_target, or neither"}
+    out["truth"] = tuple(str(folder / x) for x in truth) if all(truth) else None
+    return out
+
+
+def _evaluate_one(row, k, cache):
+    """(summary fields, thumbnail data or None) for one pair row; failures are reported, not raised."""
+    label = {
+        "line": row["line"],
+        "source": row.get("source", ""),
+        "target": row.get("target", ""),
+        "map": row.get("map", ""),
+    }
+    if "error" in row:
+        return {**label, "status": "failed", "error": row["error"], **dict.fromkeys(ROW_FIELDS)}, None
+    try:
+        source = load_shape(row["source"])
+        target = load_shape(row["target"])
+        t = load_map(row["map"], base=row["base"], n_target=target.n_vertices)
+        truth = mask = None
+        if row["truth"] is not None:
+            truth, mask = map_from_vts(row["truth"][0], row["truth"][1], source.n_vertices)
+        fields, _, d = map_row(source, target, t, truth, mask, k=k, cache=cache)
+    except (ValueError, OSError) as exc:
+        where = f"{row['pairs_file']}, line {row['line']}: " if "pairs_file" in row else ""
+        message = where + str(exc).splitlines()[0]
+        return {**label, "status": "failed", "error": message, **dict.fromkeys(ROW_FIELDS)}, None
+    curve = None
+    if truth is not None:
+        c = error_curve(d.target, d.map, truth, mask=mask)
+        curve = (c.thresholds, c.fraction)
+    thumb = {"vertices": d.source.vertices, "faces": d.source.faces, "score": d.score, "curve": curve}
+    return {**label, "status": "ok", "error": "", **fields}, thumb
+
+
+def evaluate(
+    pairs: str | os.PathLike | list,
+    *,
+    k: int = 30,
+    n_jobs: int = 1,
+    cache: bool = True,
+    progress: bool | None = None,
+) -> tuple[list[dict], list]:
+    """Analyse and diagnose every row of a pairs CSV.
+
+    Parameters
+    ----------
+    pairs : path or list of dict
+        A pairs CSV (see :func:`read_pairs`) or its rows.
+    k : int
+    n_jobs : int
+        Rows evaluated at once with joblib (under whatever backend is
+        configured: ``joblib.parallel_config(backend="dask")`` sends them to a
+        Dask cluster). 1 runs them here, with a progress bar per row.
+    cache, progress
+        The basis cache; progress bars.
+
+    Returns
+    -------
+    rows : list of dict
+        One per CSV row, in order: ``line``, ``source``, ``target``, ``map``,
+        ``status`` ("ok" or "failed"), ``error`` (why it failed) and
+        :data:`ROW_FIELDS` (None where failed or without truth).
+    thumbnails : list
+        Per row, the source mesh, its score and the error curve (or None), for
+        a report.
+    """
+    rows = read_pairs(pairs) if isinstance(pairs, (str, os.PathLike)) else list(pairs)
+    if n_jobs == 1:
+        results = []
+        bar = progress_bar(len(rows), "maps", progress, unit="map")
+        for row in rows:
+            results.append(_evaluate_one(row, k, cache))
+            bar.update(1)
+        bar.close()
+    else:
+        results = parallel_calls(_evaluate_one, [(row, k, cache) for row in rows], n_jobs)
+    return [r for r, _ in results], [th for _, th in results]
+
+
+def rank_correlation(rows: list[dict], score: str = "median_score", truth: str = "mean_error") -> float | None:
+    """Spearman correlation between a no-truth field and the true error over the rows that have both."""
+    from scipy.stats import spearmanr
+
+    pairs = [(r[score], r[truth]) for r in rows if r.get(score) is not None and r.get(truth) is not None]
+    if len(pairs) < 3:
+        return None
+    x, y = np.array(pairs, dtype=float).T
+    if np.ptp(x) == 0 or np.ptp(y) == 0:
+        return None
+    return float(spearmanr(x, y)[0])
+
+
+def save_npz(path: str | os.PathLike, result: MapAnalysis | MapDiagnosis, r: int | None = None) -> None:
+    """Write every per-vertex array of an analysis or a diagnosis to one ``.npz``.
+
+    Parameters
+    ----------
+    path : str or path-like
+    result : MapAnalysis or MapDiagnosis
+        For a diagnosis: ``score``, ``map``, ``region_labels``, each
+        ``component_*``, ``region_<i>_vertices`` and ``region_<i>_image``, its
+        analysis' arrays, and ``metadata`` (JSON of the summary and regions).
+    r : int, optional
+        Indicators written from each end (``target_functions``,
+        ``source_functions`` and their singular values); default all k.
+
+    The arrays are in the vertex order of the shapes.
+    """
+    folder = os.path.dirname(os.path.abspath(os.fspath(path)))
+    if not os.path.isdir(folder):
+        raise ValueError(f"cannot write {path}: the folder {folder} does not exist")
+    out = {}
+    analysis = result
+    if isinstance(result, MapDiagnosis):
+        out.update(result.arrays())
+        for i, region in enumerate(result.regions):
+            out[f"region_{i}_vertices"] = region.vertices
+            out[f"region_{i}_image"] = region.image
+        out["metadata"] = np.array(result.metadata())
+        analysis = result.analysis
+    elif not isinstance(result, MapAnalysis):
+        raise TypeError(f"save_npz writes a MapAnalysis or a MapDiagnosis, got {type(result).__name__}")
+    kk = analysis.k if r is None else analysis._check_r(r)
+    idx = np.unique(np.r_[np.arange(kk), np.arange(analysis.k - kk, analysis.k)])
+    shown = analysis.indicators(idx)
+    out["indicator_positions"] = shown.indices
+    out["singular_values"] = analysis.singular_values
+    out["target_functions"] = shown.target_functions
+    out["source_functions"] = shown.source_functions
+    if analysis.map is not None:
+        out["map"] = analysis.map
+    np.savez(path, **out)

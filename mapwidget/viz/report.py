@@ -1,0 +1,135 @@
+"""One self-contained HTML report of an evaluated dataset (``mapwidget evaluate``).
+
+Everything is inline (PNG images as data URIs, no script, no remote file), so
+the page opens offline and can be mailed. Text from files is escaped.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import os
+
+import numpy as np
+
+from ..diagnosis import REGION_LEVEL
+from ..evaluation import ROW_FIELDS, rank_correlation
+from ..shape import Shape
+from .colors import SCORE_CMAP
+from .static import draw_shape
+
+__all__ = ["write_report", "thumbnail_png"]
+
+
+def _png(fig, dpi):
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def thumbnail_png(vertices, faces, score, size: float = 1.6, dpi: int = 80) -> bytes:
+    """A small PNG of a source shape coloured by its diagnosis score (shared range 0..2 × region level)."""
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(size, size))
+    fig.subplots_adjust(0, 0, 1, 1)
+    ax = fig.add_subplot(1, 1, 1, projection="3d")
+    draw_shape(ax, Shape(vertices, faces), score, 0.0, 2 * REGION_LEVEL, SCORE_CMAP, zoom=1.9)
+    return _png(fig, dpi)
+
+
+def _data_uri(png):
+    return "data:image/png;base64," + base64.b64encode(png).decode("ascii")
+
+
+def _fmt(value):
+    if value is None:
+        return ""
+    if isinstance(value, (bool, np.bool_)):
+        return "yes" if value else "no"
+    if isinstance(value, (float, np.floating)):
+        return f"{value:.3f}"
+    return html.escape(str(value))
+
+
+def _curves_png(rows, thumbnails):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    drawn = 0
+    for row, th in zip(rows, thumbnails):
+        if th is None or th["curve"] is None:
+            continue
+        thresholds, fraction = th["curve"]
+        name = os.path.basename(row["map"])
+        ax.plot(thresholds, 100 * np.asarray(fraction), lw=1.2, label=f"{name} ({row['curve_auc']:.3f})")
+        drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("geodesic error / √area")
+    ax.set_ylabel("% of points within the error")
+    ax.set_ylim(0, 100)
+    ax.grid(alpha=0.3)
+    if drawn <= 12:
+        ax.legend(fontsize=6, frameon=False, loc="lower right")
+    fig.tight_layout()
+    return _png(fig, 100)
+
+
+def write_report(
+    path: str | os.PathLike, rows: list[dict], thumbnails: list, title: str = "mapwidget evaluation"
+) -> None:
+    """Write the report: ranking by the no-truth score, per-map rows with thumbnails, error curves.
+
+    The file is written next to ``path`` and moved into place at the end, so a
+    failure leaves no half-written report.
+    """
+    ok = [r for r in rows if r["status"] == "ok"]
+    failed = [r for r in rows if r["status"] != "ok"]
+    ranked = sorted(range(len(rows)), key=lambda i: (rows[i]["status"] != "ok", rows[i].get("median_score") or 0.0))
+    rho = rank_correlation(rows)
+    parts = [
+        "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
+        f"<title>{html.escape(title)}</title>",
+        "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
+        "td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}td.n{text-align:right}"
+        ".failed{background:#fde8e8}</style></head><body>",
+        f"<h1>{html.escape(title)}</h1>",
+        f"<p>{len(rows)} maps: {len(ok)} evaluated, {len(failed)} failed. Ranked by the median "
+        "diagnosis score (no ground truth; lower is better).</p>",
+    ]
+    if rho is not None:
+        parts.append(
+            f"<p>Spearman rank correlation of the median score with the true mean error: <b>{rho:.3f}</b> "
+            f"over {sum(r.get('mean_error') is not None for r in rows)} maps with ground truth.</p>"
+        )
+    curves = _curves_png(rows, thumbnails)
+    if curves is not None:
+        parts.append(f"<h2>Error curves</h2><img alt='error curves' src='{_data_uri(curves)}'>")
+    header = ["rank", "score on source", "source", "target", "map", "status", *ROW_FIELDS]
+    parts.append("<h2>Maps</h2><table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>")
+    for rank, i in enumerate(ranked, start=1):
+        row, th = rows[i], thumbnails[i]
+        image = ""
+        if th is not None:
+            image = f"<img alt='score' src='{_data_uri(thumbnail_png(th['vertices'], th['faces'], th['score']))}'>"
+        status = "ok" if row["status"] == "ok" else f"failed: {row['error']}"
+        cells = [
+            f"<td class='n'>{rank}</td>",
+            f"<td>{image}</td>",
+            *(f"<td>{html.escape(os.path.basename(row[c]))}</td>" for c in ("source", "target", "map")),
+            f"<td>{html.escape(status)}</td>",
+            *(f"<td class='n'>{_fmt(row.get(c))}</td>" for c in ROW_FIELDS),
+        ]
+        cls = " class='failed'" if row["status"] != "ok" else ""
+        parts.append(f"<tr{cls}>" + "".join(cells) + "</tr>")
+    parts.append("</table></body></html>\n")
+    tmp = f"{os.fspath(path)}.partial"
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write("".join(parts))
+    os.replace(tmp, path)
