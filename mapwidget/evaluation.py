@@ -240,7 +240,8 @@ def evaluate(
     n_jobs : int
         Rows evaluated at once with joblib (under whatever backend is
         configured: ``joblib.parallel_config(backend="dask")`` sends them to a
-        Dask cluster). 1 runs them here, with a progress bar per row.
+        Dask cluster). 1 runs them here. Either way a progress bar counts the
+        finished maps.
     cache, progress
         The basis cache; progress bars.
 
@@ -255,15 +256,9 @@ def evaluate(
         a report.
     """
     rows = read_pairs(pairs) if isinstance(pairs, (str, os.PathLike)) else list(pairs)
-    if n_jobs == 1:
-        results = []
-        bar = progress_bar(len(rows), "maps", progress, unit="map")
-        for row in rows:
-            results.append(_evaluate_one(row, k, cache))
-            bar.update(1)
-        bar.close()
-    else:
-        results = parallel_calls(_evaluate_one, [(row, k, cache) for row in rows], n_jobs)
+    bar = progress_bar(len(rows), "maps", progress, unit="map")
+    results = parallel_calls(_evaluate_one, [(row, k, cache) for row in rows], n_jobs, on_result=lambda: bar.update(1))
+    bar.close()
     return [r for r, _ in results], [th for _, th in results]
 
 

@@ -268,19 +268,32 @@ def _call_with_blas_threads(fn, threads, args):
         return fn(*args)
 
 
-def parallel_calls(fn, calls, n_jobs):
+def parallel_calls(fn, calls, n_jobs, on_result=None):
     """``[fn(*args) for args in calls]``, run by joblib with the cores shared out.
 
     ``n_jobs=1`` runs the calls here, with BLAS as it is. Otherwise joblib runs
     them (in whatever backend is configured, Dask included), each under
     :func:`blas_threads_per_job` threads when more than one job runs at once.
+    ``on_result`` is called once per finished call (for a progress bar).
     """
     calls = list(calls)
+    done = on_result or (lambda: None)
     if n_jobs == 1:
-        return [_call_with_blas_threads(fn, None, args) for args in calls]
+        results = []
+        for args in calls:
+            results.append(_call_with_blas_threads(fn, None, args))
+            done()
+        return results
     jobs = effective_n_jobs(n_jobs)
     threads = blas_threads_per_job(jobs) if jobs > 1 else None
-    return Parallel(n_jobs=n_jobs)(delayed(_call_with_blas_threads)(fn, threads, args) for args in calls)
+    results = []
+    # results come back in order, each as soon as it and those before it are done
+    for result in Parallel(n_jobs=n_jobs, return_as="generator")(
+        delayed(_call_with_blas_threads)(fn, threads, args) for args in calls
+    ):
+        results.append(result)
+        done()
+    return results
 
 
 def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):

@@ -339,3 +339,23 @@ def test_to_polyscope(demo, monkeypatch):
     assert sum(label.startswith("stretch") for label in labels) == 4  # 2 functions x 2 shapes
     assert "diagnosis score" in labels and "regions" in labels and "regions (images)" in labels
     assert all(shape[0] in (d.source.n_vertices, d.target.n_vertices) for *_, shape in registered)
+
+
+def test_parallel_calls_reports_each_result_in_order():
+    from mapwidget.solvers import parallel_calls
+
+    seen = []
+    out = parallel_calls(pow, [(2, i) for i in range(6)], 2, on_result=lambda: seen.append(1))
+    assert out == [2**i for i in range(6)] and len(seen) == 6
+    seen.clear()
+    assert parallel_calls(pow, [(3, 2)], 1, on_result=lambda: seen.append(1)) == [9] and seen == [1]
+
+
+def test_mesh_objects_of_other_libraries_are_shapes(demo):
+    # geomfum's and pyFM's meshes: read by vertices, faces and name, never imported
+    d, _ = demo
+    mesh = types.SimpleNamespace(vertices=d.source.vertices, faces=d.source.faces, name="gorilla")
+    shape = mw.as_shape(mesh)
+    assert shape.name == "gorilla" and shape.n_vertices == d.source.n_vertices
+    a = mw.analyze_map(mesh, d.target, d.map, k=10)
+    assert a.source.name == "gorilla"
