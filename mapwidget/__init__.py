@@ -57,8 +57,13 @@ def __getattr__(name):
     # The widget layer needs ipywidgets, pythreejs and matplotlib; importing it
     # only on first use keeps the engine importable without them.
     if name in _VIZ:
-        from . import viz
-
+        try:
+            from . import viz
+        except ModuleNotFoundError as exc:
+            raise ImportError(
+                f"mapwidget.{name} needs {exc.name}, a dependency of mapwidget's widget layer that is missing "
+                f"here: pip install {exc.name} (or reinstall mapwidget); the engine works without it"
+            ) from None
         return getattr(viz, name)
     raise AttributeError(f"module 'mapwidget' has no attribute {name!r}")
 

@@ -1,8 +1,9 @@
 """Command line: ``mapwidget demo``, ``analyze``, ``diagnose`` and ``evaluate``.
 
 The command is an application on top of the engine; it imports the figure
-code of :mod:`mapwidget.viz` only when ``--output`` asks for a figure, since
-matplotlib is an optional dependency.
+code of :mod:`mapwidget.viz` only when ``--output`` asks for a figure or a
+report, so that the analysis itself starts fast and runs where matplotlib
+cannot be imported.
 """
 
 from __future__ import annotations
@@ -105,7 +106,10 @@ def _check_figure_path(path):
     try:
         from matplotlib.backend_bases import FigureCanvasBase
     except ImportError:
-        raise ValueError("writing a figure (--output) needs matplotlib: pip install 'mapwidget[widget]'") from None
+        raise ValueError(
+            "writing a figure (--output) needs matplotlib, a dependency of mapwidget that is missing here: "
+            "pip install matplotlib (or reinstall mapwidget)"
+        ) from None
     kinds = FigureCanvasBase.get_supported_filetypes()
     suffix = os.path.splitext(path)[1].lower().lstrip(".")
     if suffix not in kinds:
@@ -406,7 +410,11 @@ def build_parser():
     e.add_argument("--output", "-o", required=True, help="folder for summary.csv and report.html")
     e.add_argument("--k", type=int, default=30, help="scale of the analysis")
     e.add_argument("--jobs", type=int, default=1, help="maps evaluated at once (joblib; -1 = all cores)")
-    e.add_argument("--scheduler", help="address of a Dask scheduler: evaluate on that cluster")
+    e.add_argument(
+        "--scheduler",
+        default=os.environ.get("DASK_SCHEDULER_ADDRESS"),
+        help="address of a Dask scheduler: evaluate on that cluster (default: $DASK_SCHEDULER_ADDRESS, if set)",
+    )
     e.add_argument("--no-report", action="store_true", help="write summary.csv only")
     e.add_argument("--no-cache", action="store_true", help="do not read or write the cache")
     e.add_argument("--quiet", action="store_true", help="no progress bars")

@@ -306,7 +306,8 @@ def _solve_basis(shape, k, mu, *, solver, cache, progress):
             )
 
     label = shape.name or "shape"
-    with progress_bar(2, f"eigenbasis {label} (k={k})", progress) as bar:
+    # "functions", not "k": this may be the source basis (k_source), not the scale k
+    with progress_bar(2, f"eigenbasis of {label}: {k} functions", progress) as bar:
         if layout.identity:
             W, mu_solve = shape.stiffness, mu
         else:

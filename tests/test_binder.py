@@ -30,4 +30,10 @@ def test_binder_environment_runs_the_quickstart(tmp_path):
     report = run_checked(
         [python, "-c", RUN_QUICKSTART, ROOT / "notebooks" / "01-quickstart.ipynb"], cwd=tmp_path, env=env
     )
-    assert "errors=0 widgets=1 images=1" in report, report
+    # the inspector's output carries its picture beside the widget view, next to the static figure
+    assert "errors=0 widgets=1 images=2" in report, report
+    # a plain install (postBuild is `pip install .`) gives the command line with figures
+    run_checked(
+        [venv / "bin" / "mapwidget", "demo", "--output", tmp_path / "demo.png", "--quiet"], cwd=tmp_path, env=env
+    )
+    assert (tmp_path / "demo.png").stat().st_size > 10_000

@@ -249,3 +249,40 @@ def test_inspector_rejects_a_diagnosis_of_another_map(demo):
     other = mw.diagnose_map(d.source, d.target, np.arange(d.source.n_vertices))
     with pytest.raises(ValueError, match="diagnosis was made for another map"):
         mw.MapInspector(d.source, d.target, d.map, k=10, k_max=20, diagnosis=other)
+
+
+def test_menus_follow_the_analysis_and_the_state(demo):
+    d, _ = demo
+    hks = mw.analyze_map(d.source, d.target, d.map, k=15, measure="hks")
+    ins = mw.MapInspector(hks)
+    assert ins.measure_menu.value == "hks" and "barycentric" in ins.measure_menu.options
+    ins.measure_menu.value = "barycentric"
+    assert ins.status.value == "" and ins.analysis.measure == ("barycentric", "barycentric")
+    ins.cmap_menu.value = "viridis"
+    assert ins.cmap == "viridis"  # never stale
+    ins.cmap = "magma"
+    assert ins.cmap_menu.value == "magma"
+    custom = mw.analyze_map(d.source, d.target, d.map, k=15, measure=np.ones(d.source.n_vertices))
+    ins = mw.MapInspector(custom)
+    assert ins.measure_menu.value == "custom"
+    ins.measure_menu.value = "area"
+    ins.measure_menu.value = "custom"
+    assert "pass the array" in ins.status.value
+
+
+def test_display_bundle_carries_a_picture(demo):
+    import matplotlib.pyplot as plt
+
+    d, ins = demo
+    open_before = plt.get_fignums()
+    bundle = ins._repr_mimebundle_()
+    assert bundle["image/png"][:8] == b"\x89PNG\r\n\x1a\n" and len(bundle["image/png"]) > 10_000
+    assert "application/vnd.jupyter.widget-view+json" in bundle
+    assert bundle["text/plain"].startswith("<MapInspector")
+    assert plt.get_fignums() == open_before  # the snapshot's figure is closed, not shown again inline
+    coll = mw.CollectionInspector([d.source, d.target], d.target, [d.map, np.arange(d.target.n_vertices)], k=10)
+    assert coll._repr_mimebundle_()["image/png"][:4] == b"\x89PNG"
+    comp = mw.CompareInspector(d.source, d.target, {"a": d.map, "b": np.arange(d.source.n_vertices)}, k=10)
+    for view in comp.VIEWS:
+        comp.view.value = view
+        assert comp._repr_mimebundle_()["image/png"][:4] == b"\x89PNG"

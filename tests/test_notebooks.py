@@ -64,3 +64,25 @@ def test_committed_notebook_is_executed_and_normalised(path):
     assert any("image/png" in o.get("data", {}) for c in code for o in c["outputs"]), (
         "each tutorial holds a static figure"
     )
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_committed_notebook_shows_a_picture_without_a_kernel(path):
+    # GitHub and nbviewer render neither widgets nor notebooks whose widget
+    # metadata lacks "state"; every inspector output carries a PNG of itself
+    import nbformat
+
+    nb = nbformat.read(path, as_version=4)
+    nbformat.validate(nb)
+    widgets = nb.metadata.get("widgets")
+    assert widgets is None or all("state" in v for v in widgets.values())
+    views = [
+        o
+        for c in nb.cells
+        if c.cell_type == "code"
+        for o in c.outputs
+        if "application/vnd.jupyter.widget-view+json" in o.get("data", {})
+    ]
+    for o in views:
+        assert "image/png" in o["data"], f"{path.name}: a widget output without its PNG picture"
+        assert not o["data"]["text/plain"].startswith(("VBox(", "HBox(")), o["data"]["text/plain"]

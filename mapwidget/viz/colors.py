@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .deps import require
+
 __all__ = ["shared_range", "to_rgb", "xyz_colors", "region_rgb", "DEFAULT_CMAP", "SCORE_CMAP", "REGION_PALETTE"]
 
 DEFAULT_CMAP = "RdBu_r"
@@ -53,7 +55,7 @@ def shared_range(*arrays, symmetric=None):
 
 def to_rgb(values, vmin, vmax, cmap=DEFAULT_CMAP):
     """(n, 3) float32 RGB in [0, 1] for ``values`` under a matplotlib colour map."""
-    from matplotlib import colormaps
+    colormaps = require("matplotlib", "colouring values").colormaps
 
     x = (np.asarray(values, dtype=np.float64) - vmin) / (vmax - vmin)
     return colormaps[cmap](np.clip(x, 0.0, 1.0))[:, :3].astype(np.float32)

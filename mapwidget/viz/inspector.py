@@ -17,12 +17,14 @@ import numpy as np
 from ..analysis import OPERATORS, CollectionAnalysis, MapAnalysis, analyze_collection, analyze_map
 from ..diagnosis import MapDiagnosis, diagnose_map
 from ..io import load_map, load_shape
+from ..measures import MEASURES
 from ..metrics import geodesic_error
 from ..nearest import nearest_neighbors
 from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, region_rgb, shared_range, to_rgb, xyz_colors
+from .deps import require
 from .plot import SingularValuePlot, agg_figure, canvas_png, colorbar_png
 from .scene import ShapeView
-from .static import plot_analysis, plot_diagnosis, score_range
+from .static import plot_analysis, plot_diagnosis, plot_shapes, score_range
 
 __all__ = ["MapInspector", "CollectionInspector", "CompareInspector"]
 
@@ -35,10 +37,30 @@ class _Widgets:
     widget = None
     status = None
 
-    def _ipython_display_(self):
-        from IPython.display import display
+    #: Resolution of the picture in the display bundle (dots per inch of the static figure).
+    snapshot_dpi = 72
 
-        display(self.widget)
+    def _repr_mimebundle_(self, include=None, exclude=None):
+        # The widget view for a live kernel, and beside it a PNG of the current
+        # state, which is what a notebook shows without a kernel (GitHub,
+        # nbviewer, a reload before re-running). Made here, at display time only.
+        bundle = dict(self.widget._repr_mimebundle_())
+        bundle["text/plain"] = repr(self)
+        bundle["image/png"] = self.snapshot_png()
+        return bundle
+
+    def snapshot_png(self) -> bytes:
+        """PNG bytes of the current view as a static figure."""
+        plt = require("matplotlib.pyplot", "a snapshot")
+        import io
+
+        fig = self._snapshot_figure()
+        buf = io.BytesIO()
+        try:
+            fig.savefig(buf, format="png", dpi=self.snapshot_dpi, bbox_inches="tight")
+        finally:
+            plt.close(fig)
+        return buf.getvalue()
 
     def _guard(self, fn):
         """Run a callback; show any error in the widget instead of losing it in a log."""
@@ -122,7 +144,8 @@ class MapInspector(_Widgets):
         mask=None,
         **analysis_kwargs,
     ):
-        import ipywidgets as w
+        w = require("ipywidgets", type(self).__name__)
+        require("pythreejs", type(self).__name__)
 
         self._analysis_kwargs = analysis_kwargs
         if diagnosis is not None and not isinstance(diagnosis, MapDiagnosis):
@@ -132,6 +155,9 @@ class MapInspector(_Widgets):
         if isinstance(source, MapAnalysis):
             self._full = source
             k = source.k
+            ms, mt = source.measure
+            # the menu shows the analysis' own measure; an array measure cannot be re-solved from here
+            measure = ms if ms == mt else "custom"
         else:
             if target is None or t is None:
                 raise TypeError(
@@ -139,7 +165,6 @@ class MapInspector(_Widgets):
                 )
             k_max = max(k, 60) if k_max is None else int(k_max)
             self._full = analyze_map(source, target, t, k=k_max, measure=measure, operator=operator, **analysis_kwargs)
-        self._measure = measure
         if diagnosis is not None and (
             diagnosis.map.shape != self._full.map.shape or np.any(diagnosis.map != self._full.map)
         ):
@@ -153,7 +178,6 @@ class MapInspector(_Widgets):
             self._truth_error = err[nearest_neighbors(src[idx], src)]
             self._truth_known = idx.size
         self.analysis = self._full.at_scale(min(k, self._full.k))
-        self.cmap = cmap
         self.selected_vertex = None
 
         self.source_view = ShapeView(self._full.source, width, height, pickable=True)
@@ -171,16 +195,20 @@ class MapInspector(_Widgets):
         self.k_slider = w.IntSlider(
             value=self.analysis.k, min=2, max=kmax, description="scale k", continuous_update=False
         )
-        measures = ["area", "hks"] + ([] if isinstance(measure, str) else ["custom"])
-        self.measure_menu = w.Dropdown(
-            options=measures, value=measure if isinstance(measure, str) else "custom", description="measure"
-        )
+        label = measure if isinstance(measure, str) else "custom"
+        measures = list(MEASURES) + ([] if label in MEASURES else ["custom"])
+        self.measure_menu = w.Dropdown(options=measures, value=label, description="measure")
+        # "custom" from a finished analysis: the array is not at hand, so the menu cannot go back to it
+        self._custom_measure = None if isinstance(measure, str) else measure
         self.operator_menu = w.Dropdown(options=list(OPERATORS), value=self._full.operator, description="operator")
         views = ["indicators", "regions", "score"] + (["error"] if t_true is not None else [])
         self.view = w.ToggleButtons(options=views, value="indicators", description="view")
         self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
-        self.global_view = w.Checkbox(value=False, description="global view (XYZ colour transfer)")
-        self.link_cameras = w.Checkbox(value=True, description="link cameras")
+        # "initial": the description is as wide as its text (the default width cut it off)
+        self.global_view = w.Checkbox(
+            value=False, description="global view (XYZ colour transfer)", style={"description_width": "initial"}
+        )
+        self.link_cameras = w.Checkbox(value=True, description="link cameras", style={"description_width": "initial"})
         self.sv_plot = SingularValuePlot()
         self.sv_image = w.Image(format="png", layout=w.Layout(width="360px"))
         self.colorbar = w.Image(format="png", layout=w.Layout(width=f"{width}px", height="18px"))
@@ -252,6 +280,17 @@ class MapInspector(_Widgets):
         a = self.analysis
         return f"<MapInspector {a.source.name or 'source'} -> {a.target.name or 'target'}, k={a.k}, {self.end.value} #{self.index.value}>"
 
+    @property
+    def cmap(self) -> str:
+        """The colour map of the indicator view (the "colours" menu)."""
+        return self.cmap_menu.value
+
+    @cmap.setter
+    def cmap(self, value):
+        if value not in self.cmap_menu.options:
+            self.cmap_menu.options = list(self.cmap_menu.options) + [value]
+        self.cmap_menu.value = value
+
     # -- state -----------------------------------------------------------------------
     @property
     def selected_index(self):
@@ -271,9 +310,14 @@ class MapInspector(_Widgets):
         self._redraw()
 
     def _on_measure(self, change):
-        measure = self._measure
-        if self.measure_menu.value != "custom":
-            measure = self.measure_menu.value
+        measure = self.measure_menu.value
+        if measure == "custom":
+            if self._custom_measure is None:
+                raise ValueError(
+                    "this inspector was made from an analysis with an array measure; pass the array "
+                    "(MapInspector(source, target, t, measure=array)) to switch back to it"
+                )
+            measure = self._custom_measure
         a = self._full
         operator = self.operator_menu.value
         self._full = analyze_map(
@@ -457,6 +501,16 @@ class MapInspector(_Widgets):
             return plot_diagnosis(self._diagnosis(), path=path, **kwargs)
         return plot_analysis(self.analysis, index=self.selected_index, cmap=self.cmap_menu.value, path=path, **kwargs)
 
+    def _snapshot_figure(self):
+        if self.view.value in ("regions", "score"):
+            return plot_diagnosis(self._diagnosis())
+        if self.view.value == "error":
+            d = self._diagnosis()
+            return plot_shapes(
+                [(d.source, self._truth_error, "true geodesic error / √area on M")], cmap=SCORE_CMAP, colorbar=True
+            )
+        return plot_analysis(self.analysis, index=self.selected_index, cmap=self.cmap_menu.value)
+
 
 class CollectionInspector(_Widgets):
     """The functions a whole collection of maps distorts most (paper §5.1).
@@ -478,7 +532,8 @@ class CollectionInspector(_Widgets):
     def __init__(
         self, sources, target=None, maps=None, k=30, width=400, height=360, cmap=DEFAULT_CMAP, **analysis_kwargs
     ):
-        import ipywidgets as w
+        w = require("ipywidgets", type(self).__name__)
+        require("pythreejs", type(self).__name__)
 
         if isinstance(sources, CollectionAnalysis):
             self.collection = sources
@@ -515,6 +570,20 @@ class CollectionInspector(_Widgets):
     def __repr__(self):
         c = self.collection
         return f"<CollectionInspector {c.n_maps} maps -> {c.target.name or 'target'}, k={c.k}, function #{self.function.value}>"
+
+    def _snapshot_figure(self):
+        c = self.collection
+        j = self.function.value - 1
+        i = self.selected_map
+        w_n = c.target_functions[:, j]
+        return plot_shapes(
+            [
+                (c.sources[i], w_n[c.maps[i]], f"map {i}: w{j + 1}∘T"),
+                (c.target, w_n, f"target: joint function w{j + 1} (s = {c.singular_values[j]:.3f})"),
+            ],
+            shared=True,
+            cmap=self.cmap_menu.value,
+        )
 
     @property
     def selected_map(self):
@@ -584,7 +653,8 @@ class CompareInspector(_Widgets):
     VIEWS = ("indicators", "score", "regions")
 
     def __init__(self, source, target, maps, k=30, width=260, height=220, cmap=DEFAULT_CMAP):
-        import ipywidgets as w
+        w = require("ipywidgets", type(self).__name__)
+        require("pythreejs", type(self).__name__)
 
         maps = dict(maps)
         if not 2 <= len(maps) <= 4:
@@ -621,6 +691,18 @@ class CompareInspector(_Widgets):
 
     def __repr__(self):
         return f"<CompareInspector {len(self.names)} maps: {', '.join(self.names)}; {self.view.value}>"
+
+    def _snapshot_figure(self):
+        values = self.current_values()
+        if self.view.value == "regions":  # the picture shows the score, on the same scale for every map
+            values = [(d.score, None) for d in self.diagnoses]
+        panels = []
+        for name, d, pair in zip(self.names, self.diagnoses, values):
+            panels.append((d.source, pair[0], f"{name}: source"))
+            if pair[1] is not None:
+                panels.append((d.target, pair[1], f"{name}: target"))
+        cmap = self.cmap if self.view.value == "indicators" else SCORE_CMAP
+        return plot_shapes(panels, ncols=len(panels) // len(self.names), shared=True, cmap=cmap)
 
     def _position(self, analysis):
         i = self.index.value - 1

@@ -18,6 +18,7 @@ from ..geometry import face_normals
 from ..metrics import ErrorCurve, detection_auc, geodesic_error
 from ..shape import Shape
 from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, region_rgb, shared_range, to_rgb
+from .deps import require
 
 if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
     from matplotlib.axes import Axes
@@ -115,7 +116,7 @@ def plot_analysis(
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
+    plt = require("matplotlib.pyplot", "a static figure")
 
     k = analysis.k
     index = index % k
@@ -177,7 +178,7 @@ def plot_shapes(
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
+    plt = require("matplotlib.pyplot", "a static figure")
 
     panels = list(panels)
     if not panels:
@@ -236,7 +237,7 @@ def plot_error_curves(
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
+    plt = require("matplotlib.pyplot", "a static figure")
 
     curves = dict(curves)
     if not curves:
@@ -309,7 +310,7 @@ def plot_diagnosis(
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
+    plt = require("matplotlib.pyplot", "a static figure")
 
     d = diagnosis
     n_panels = 3 + (t_true is not None)
