@@ -344,6 +344,23 @@ class MapDiagnosis:
             f"{100 * self.orientation:.0f}% of triangles reversed: {verdict}"
         )
 
+    def target_labels(self, n_regions: int | None = None) -> np.ndarray:
+        """(n_target,) int ndarray: the region whose image each target vertex is in, -1 for none.
+
+        Where the images of several regions overlap, the earlier (larger) region wins.
+        Only the first ``n_regions`` regions are labelled (default all).
+        """
+        shown = len(self.regions) if n_regions is None else min(int(n_regions), len(self.regions))
+        labels = np.full(self.target.n_vertices, -1, dtype=np.int64)
+        for i in range(shown - 1, -1, -1):
+            labels[self.regions[i].image] = i
+        return labels
+
+    def pushed_score(self) -> np.ndarray:
+        """(n_target,) ndarray: at each target vertex, the mean score of the source vertices mapped to it (0 if none)."""
+        hits = np.bincount(self.map, minlength=self.target.n_vertices)
+        return np.bincount(self.map, self.score, minlength=self.target.n_vertices) / np.maximum(hits, 1)
+
     @property
     def problem_area(self) -> float:
         """Fraction of the source area inside a region."""

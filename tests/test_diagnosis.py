@@ -238,3 +238,19 @@ def test_real_mirror_is_flagged_and_real_map_is_not(data):
     vb = mw.load_vts(folder / "corres/cat1.vts") - 1
     err = mw.metrics.errors_at(cat1, [t[va]], vb)[0] / np.sqrt(cat1.area)
     assert mw.detection_auc(d.score[va], err > 0.05) > 0.7
+
+
+def test_target_labels_and_pushed_score():
+    demo = datasets.demo_pair(subdivisions=3)
+    d = mw.diagnose_map(demo.source, demo.target, demo.map)
+    labels = d.target_labels()
+    assert len(d.regions) >= 2
+    first = d.regions[0]
+    assert (labels[first.image] == 0).all()  # the first region wins where images overlap
+    assert set(np.unique(labels)) <= {-1, *range(len(d.regions))}
+    assert (d.target_labels(1) >= 0).sum() == first.image.size
+    pushed = d.pushed_score()
+    y = int(demo.map[0])
+    assert pushed[y] == pytest.approx(d.score[demo.map == y].mean())
+    unreached = np.setdiff1d(np.arange(demo.target.n_vertices), demo.map)
+    assert unreached.size and np.all(pushed[unreached] == 0)

@@ -6,7 +6,16 @@ import numpy as np
 
 from .deps import require
 
-__all__ = ["shared_range", "to_rgb", "xyz_colors", "region_rgb", "DEFAULT_CMAP", "SCORE_CMAP", "REGION_PALETTE"]
+__all__ = [
+    "shared_range",
+    "checked_range",
+    "to_rgb",
+    "xyz_colors",
+    "region_rgb",
+    "DEFAULT_CMAP",
+    "SCORE_CMAP",
+    "REGION_PALETTE",
+]
 
 DEFAULT_CMAP = "RdBu_r"
 #: Colour map of the diagnosis score (0 = fine, high = likely wrong).
@@ -50,6 +59,14 @@ def shared_range(*arrays, symmetric=None):
         return -m, m
     if hi == lo:
         hi = lo + 1.0
+    return lo, hi
+
+
+def checked_range(color_range):
+    """``(low, high)`` as floats, or a ValueError naming the bad range."""
+    lo, hi = (float(x) for x in color_range)
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise ValueError(f"color_range must be (low, high) with low < high, got {tuple(color_range)!r}")
     return lo, hi
 
 

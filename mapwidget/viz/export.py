@@ -11,18 +11,9 @@ from numpy.typing import ArrayLike
 from ..analysis import MapAnalysis
 from ..diagnosis import MapDiagnosis
 from ..io import ShapeLike, as_shape
-from .colors import DEFAULT_CMAP, region_rgb, shared_range, to_rgb
+from .colors import DEFAULT_CMAP, checked_range, region_rgb, shared_range, to_rgb
 
 __all__ = ["save_ply", "to_polyscope"]
-
-
-def _checked_range(values, color_range):
-    if color_range is None:
-        return shared_range(values)
-    lo, hi = (float(x) for x in color_range)
-    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-        raise ValueError(f"color_range must be (low, high) with low < high, got {tuple(color_range)!r}")
-    return lo, hi
 
 
 def save_ply(
@@ -58,7 +49,7 @@ def save_ply(
     folder = os.path.dirname(os.path.abspath(os.fspath(path)))
     if not os.path.isdir(folder):
         raise ValueError(f"cannot write {path}: the folder {folder} does not exist")
-    lo, hi = _checked_range(values, color_range)
+    lo, hi = shared_range(values) if color_range is None else checked_range(color_range)
     rgb = np.rint(to_rgb(values, lo, hi, cmap) * 255).astype(np.uint8)
     vertex = np.empty(
         shape.n_vertices,
@@ -146,9 +137,6 @@ def to_polyscope(result: MapAnalysis | MapDiagnosis, *, r: int = 3, init: bool =
         meshes["source"].add_scalar_quantity("diagnosis score", d.score, vminmax=(0.0, 3.0), cmap="reds")
         for name, values in d.components.items():
             meshes["source"].add_scalar_quantity(f"component: {name}", values)
-        target_labels = np.full(d.target.n_vertices, -1)
-        for i in range(len(d.regions) - 1, -1, -1):
-            target_labels[d.regions[i].image] = i
         meshes["source"].add_color_quantity("regions", region_rgb(d.region_labels))
-        meshes["target"].add_color_quantity("regions (images)", region_rgb(target_labels))
+        meshes["target"].add_color_quantity("regions (images)", region_rgb(d.target_labels()))
     return meshes

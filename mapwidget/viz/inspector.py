@@ -387,16 +387,11 @@ class MapInspector(_Widgets):
         d = self._diagnosis() if view in ("regions", "score") else None
         if view == "regions":
             shown = min(len(d.regions), len(REGION_PALETTE))
-            target_labels = np.full(d.target.n_vertices, -1)
-            for i in range(shown - 1, -1, -1):
-                target_labels[d.regions[i].image] = i
-            return region_rgb(d.region_labels, shown), region_rgb(target_labels, shown), None
+            return region_rgb(d.region_labels, shown), region_rgb(d.target_labels(shown), shown), None
         if view == "score":
             lo, hi = score_range(d.score)
-            hits = np.bincount(d.map, minlength=d.target.n_vertices)
-            pushed = np.bincount(d.map, d.score, minlength=d.target.n_vertices) / np.maximum(hits, 1)
             label = "diagnosis score (high = likely wrong); N: mean over the vertices mapped there"
-            return to_rgb(d.score, lo, hi, SCORE_CMAP), to_rgb(pushed, lo, hi, SCORE_CMAP), (lo, hi, label)
+            return to_rgb(d.score, lo, hi, SCORE_CMAP), to_rgb(d.pushed_score(), lo, hi, SCORE_CMAP), (lo, hi, label)
         err = self._truth_error
         hi = max(0.1, float(np.percentile(err, 95)))
         label = f"true geodesic error / √area ({self._truth_known} known vertices; others show the nearest one's)"
@@ -716,9 +711,7 @@ class CompareInspector(_Widgets):
                 shown = d.analysis.indicators(self._position(d.analysis))
                 out.append((shown.source_functions[:, 0], shown.target_functions[:, 0]))
             elif self.view.value == "score":
-                hits = np.bincount(d.map, minlength=d.target.n_vertices)
-                pushed = np.bincount(d.map, d.score, minlength=d.target.n_vertices) / np.maximum(hits, 1)
-                out.append((d.score, pushed))
+                out.append((d.score, d.pushed_score()))
             else:
                 out.append(None)
         return out
@@ -744,11 +737,8 @@ class CompareInspector(_Widgets):
         ):
             if view == "regions":
                 shown = min(len(d.regions), len(REGION_PALETTE))
-                target_labels = np.full(d.target.n_vertices, -1)
-                for i in range(shown - 1, -1, -1):
-                    target_labels[d.regions[i].image] = i
                 sv.set_colors(region_rgb(d.region_labels, shown))
-                tv.set_colors(region_rgb(target_labels, shown))
+                tv.set_colors(region_rgb(d.target_labels(shown), shown))
             else:
                 sv.set_colors(to_rgb(pair[0], lo, hi, cmap))
                 tv.set_colors(to_rgb(pair[1], lo, hi, cmap))

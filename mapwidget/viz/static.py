@@ -17,7 +17,7 @@ from ..diagnosis import REGION_LEVEL, MapDiagnosis
 from ..geometry import face_normals
 from ..metrics import ErrorCurve, detection_auc, geodesic_error
 from ..shape import Shape
-from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, region_rgb, shared_range, to_rgb
+from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, checked_range, region_rgb, shared_range, to_rgb
 from .deps import require
 
 if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
@@ -316,16 +316,14 @@ def plot_diagnosis(
     n_panels = 3 + (t_true is not None)
     fig = plt.figure(figsize=(3.4 * n_panels, 4.4))
     fig.subplots_adjust(left=0, right=1, top=0.86, bottom=0.16, wspace=0.02)
-    vmin, vmax = score_range(d.score) if color_range is None else _checked_range(color_range)
+    vmin, vmax = score_range(d.score) if color_range is None else checked_range(color_range)
     ax = fig.add_subplot(1, n_panels, 1, projection="3d")
     draw_shape(ax, d.source, d.score, vmin, vmax, SCORE_CMAP, elev, azim, zoom=1.7)
     ax.set_title("score on M (high = likely wrong)", fontsize=9)
     sm = plt.cm.ScalarMappable(cmap=SCORE_CMAP, norm=plt.Normalize(vmin, vmax))
     fig.colorbar(sm, ax=ax, orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="score")
     shown = min(len(d.regions), n_regions, len(REGION_PALETTE))
-    target_labels = np.full(d.target.n_vertices, -1)
-    for i in range(shown - 1, -1, -1):  # region 1 drawn last, so it wins where images overlap
-        target_labels[d.regions[i].image] = i
+    target_labels = d.target_labels(shown)
     ax = fig.add_subplot(1, n_panels, 2, projection="3d")
     draw_shape(ax, d.source, None, 0, 1, colors=region_rgb(d.region_labels, shown), elev=elev, azim=azim, zoom=1.7)
     ax.set_title(f"{len(d.regions)} problem region(s) on M", fontsize=9)
@@ -365,10 +363,3 @@ def plot_diagnosis(
 def _plain(text):
     """Text for a matplotlib label: file names are data, never mathtext."""
     return str(text).replace("$", r"\$")
-
-
-def _checked_range(color_range):
-    lo, hi = (float(x) for x in color_range)
-    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-        raise ValueError(f"color_range must be (low, high) with low < high, got {tuple(color_range)!r}")
-    return lo, hi
