@@ -49,6 +49,7 @@ _VIZ = {
     "plot_error_curves",
     "plot_diagnosis",
     "save_ply",
+    "save_html",
     "to_polyscope",
 }
 
@@ -114,6 +115,7 @@ __all__ = [
     "evaluate",
     "save_npz",
     "save_ply",
+    "save_html",
     "to_polyscope",
     "CompareInspector",
 ]

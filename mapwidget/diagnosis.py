@@ -70,6 +70,7 @@ from .analysis import MapAnalysis, analyze_map
 from .geometry import vertex_normals
 from .io import ShapeLike, as_shape
 from .measures import MeasureLike
+from .nearest import nearest_neighbors
 from .shape import Shape, check_map
 from .spectrum import hks
 
@@ -266,6 +267,9 @@ class Region:
     singular_value : float
         That indicator's singular value: above 1 the region's image receives
         too much measure, below 1 too little.
+    source_center, image_center : int
+        The source vertex nearest the region's mean position, and the target
+        vertex nearest its image's: a place to look at (or to pick in the inspector).
     """
 
     vertices: np.ndarray
@@ -275,6 +279,8 @@ class Region:
     dominant: str
     indicator: int
     singular_value: float
+    source_center: int = -1
+    image_center: int = -1
 
     def to_dict(self) -> dict:
         return {
@@ -285,14 +291,17 @@ class Region:
             "dominant": self.dominant,
             "indicator": int(self.indicator),
             "singular_value": float(self.singular_value),
+            "source_center": int(self.source_center),
+            "image_center": int(self.image_center),
         }
 
     def describe(self, source_name: str = "source", target_name: str = "target") -> str:
         kind = "stretch" if self.singular_value > 1 else "shrink"
         return (
-            f"{100 * self.area_fraction:.1f}% of {source_name} ({self.vertices.size} vertices, "
-            f"mean score {self.mean_score:.2f}, mostly {self.dominant}) -> {self.image.size} vertices of "
-            f"{target_name}; indicator #{self.indicator + 1} ({kind}, s = {self.singular_value:.2f})"
+            f"{100 * self.area_fraction:.1f}% of {source_name} ({self.vertices.size} vertices around vertex "
+            f"{self.source_center}, mean score {self.mean_score:.2f}, mostly {self.dominant}) -> "
+            f"{self.image.size} vertices of {target_name} around vertex {self.image_center}; "
+            f"indicator #{self.indicator + 1} ({kind}, s = {self.singular_value:.2f})"
         )
 
 
@@ -418,7 +427,13 @@ def _check_reverse(reverse, source, target):
     return check_map(r, target.n_vertices, source.n_vertices, name="reverse map", warn_coverage=False)
 
 
-def _regions(source, t, score, components, analysis, mass):
+def _central(shape, vertices):
+    """The vertex of ``vertices`` nearest their mean position (lowest index on ties)."""
+    points = shape.vertices[vertices]
+    return int(vertices[nearest_neighbors(points, points.mean(axis=0, keepdims=True))[0]])
+
+
+def _regions(source, target, t, score, components, analysis, mass):
     smooth = _neighbour_average(source, score)
     hot = smooth >= REGION_LEVEL
     labels = np.full(source.n_vertices, -1, dtype=np.int64)
@@ -442,15 +457,18 @@ def _regions(source, t, score, components, analysis, mass):
             if name in SCORE_TERMS
         }
         ind = int(np.argmax(energy[verts].mean(axis=0)))
+        image = np.unique(t[verts])
         found.append(
             Region(
                 vertices=verts,
-                image=np.unique(t[verts]),
+                image=image,
                 area_fraction=frac,
                 mean_score=float(score[verts].mean()),
                 dominant=max(contrib, key=contrib.get),
                 indicator=ind,
                 singular_value=float(analysis.singular_values[ind]),
+                source_center=_central(source, verts),
+                image_center=_central(target, image),
             )
         )
     found.sort(key=lambda r: -r.area_fraction * r.mean_score)
@@ -529,7 +547,7 @@ def diagnose_map(
     weight = sum(SCORE_TERMS[n][0] for n in scored)
     score = sum(SCORE_TERMS[n][0] * components[n] / SCORE_TERMS[n][1] for n in scored) / weight
     mass = source.voronoi_mass
-    regions, labels = _regions(source, t, score, components, analysis, mass)
+    regions, labels = _regions(source, target, t, score, components, analysis, mass)
     both = orientation if reverse_orientation is None else 0.5 * (orientation + reverse_orientation)
     return MapDiagnosis(
         source=source,

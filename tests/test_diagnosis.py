@@ -254,3 +254,14 @@ def test_target_labels_and_pushed_score():
     assert pushed[y] == pytest.approx(d.score[demo.map == y].mean())
     unreached = np.setdiff1d(np.arange(demo.target.n_vertices), demo.map)
     assert unreached.size and np.all(pushed[unreached] == 0)
+
+
+def test_regions_name_where_to_look(creature):
+    shape, limbs = creature
+    tip = int(np.argmax(limbs["leg_front_left"]))
+    far = int(np.argmax(limbs["tail"]))
+    t, patch = datasets.collapse_patch(shape, np.arange(shape.n_vertices), tip, 0.9, far)
+    first = mw.diagnose_map(shape, shape, t).regions[0]
+    assert first.source_center in first.vertices and first.image_center in first.image
+    assert f"around vertex {first.image_center}" in first.describe()
+    assert first.to_dict()["image_center"] == first.image_center

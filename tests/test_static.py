@@ -77,3 +77,43 @@ def test_plot_diagnosis_with_and_without_truth(tmp_path):
     assert float(auc_title.rsplit(" ", 1)[1]) > 0.9  # the planted patch is the only error
     with pytest.raises(ValueError, match="color_range must be"):
         plot_diagnosis(d, color_range=(1, 0))
+
+
+def test_grids_share_a_range_per_group_with_titled_bars():
+    s = datasets.icosphere(2)
+    w = s.vertices[:, 0]
+    panels = [(s, w, "a"), (s, 2 * w, "b"), (s, 5 * w, "c"), (s, 7 * w, "d")]
+    fig = mw.plot_shapes(panels, ncols=2, shared=["k = 5", "k = 10", "k = 5", "k = 10"])
+    bars = [ax for ax in fig.axes if ax.name != "3d"]
+    assert [ax.get_xlabel() for ax in bars] == ["k = 5", "k = 10"]
+    assert _colorbar_ranges(fig) == [pytest.approx(shared_range(w, 5 * w)), pytest.approx(shared_range(2 * w, 7 * w))]
+    fixed = mw.plot_shapes(panels, shared=True, color_range=(-1, 2), colorbar_label="w on both")
+    assert _colorbar_ranges(fixed) == [pytest.approx((-1, 2))]
+    assert [ax.get_xlabel() for ax in fixed.axes if ax.name != "3d"] == ["w on both"]
+    with pytest.raises(ValueError, match="shared has 3 labels but there are 4 panels"):
+        mw.plot_shapes(panels, shared=["a", "b", "c"])
+    with pytest.raises(ValueError, match="color_range must be"):
+        mw.plot_shapes(panels, color_range=(2, 2))
+    plt.close("all")
+
+
+def test_shrink_end_shows_the_smooth_counterpart():
+    from mapwidget.viz.static import indicator_panels
+
+    demo = datasets.demo_pair(subdivisions=3)
+    a = mw.analyze_map(demo.source, demo.target, demo.map, k=20)
+    w_m, label_m, w_n, _ = indicator_panels(a, 0)  # stretch: the exact pull-back
+    np.testing.assert_array_equal(w_m, w_n[demo.map]) and label_m == "w1∘T"
+    w_m, label_m, w_n, _ = indicator_panels(a, -1)  # shrink: Φ_M U
+    np.testing.assert_allclose(w_m, a.projected_source_functions[:, -1])
+    assert label_m.startswith("Φ_M U20")
+    # the pull-back of a shrinking function has norm ~ s < 1 and fades; its smooth
+    # counterpart has unit norm, like w on the target
+    mass = a.source_basis.mass
+    pulled = a.source_functions[:, -1]
+    assert (mass * w_m**2).sum() == pytest.approx(1.0, abs=1e-8)
+    assert (mass * pulled**2).sum() < 0.5 and a.singular_values[-1] ** 2 < 0.5
+    fig = mw.plot_analysis(a, index=-1, color_range=(-2, 2))
+    assert any(ax.get_title().startswith("source M: Φ_M U20") for ax in fig.axes)
+    assert _colorbar_ranges(fig)[-1] == pytest.approx((-2, 2))  # the bar (the other 2-D axes: s_i)
+    plt.close("all")

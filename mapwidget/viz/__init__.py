@@ -4,6 +4,7 @@ Depends on the engine; the engine never imports from here.
 """
 
 from .export import save_ply, to_polyscope
+from .html import save_html
 from .static import plot_analysis, plot_diagnosis, plot_error_curves, plot_shapes
 
 __all__ = [
@@ -12,6 +13,7 @@ __all__ = [
     "plot_error_curves",
     "plot_diagnosis",
     "save_ply",
+    "save_html",
     "to_polyscope",
     "CompareInspector",
     "MapInspector",

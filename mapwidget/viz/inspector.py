@@ -22,9 +22,10 @@ from ..metrics import geodesic_error
 from ..nearest import nearest_neighbors
 from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, region_rgb, shared_range, to_rgb, xyz_colors
 from .deps import require
+from .html import save_html
 from .plot import SingularValuePlot, agg_figure, canvas_png, colorbar_png
 from .scene import ShapeView
-from .static import plot_analysis, plot_diagnosis, plot_shapes, score_range
+from .static import indicator_panels, plot_analysis, plot_diagnosis, plot_shapes, score_range
 
 __all__ = ["MapInspector", "CollectionInspector", "CompareInspector"]
 
@@ -372,9 +373,10 @@ class MapInspector(_Widgets):
 
     # -- drawing -----------------------------------------------------------------------
     def current_values(self):
-        """(w∘T on M, w on N) for the shown indicator."""
-        shown = self.analysis.indicators(self.selected_index)
-        return shown.source_functions[:, 0], shown.target_functions[:, 0]
+        """(values on M, w on N) of the shown indicator: ``w∘T`` on M at the stretch end,
+        the smooth counterpart ``Φ_M U`` at the shrink end (see :func:`mapwidget.viz.static.indicator_panels`)."""
+        w_m, _, w_n, _ = indicator_panels(self.analysis, self.selected_index)
+        return w_m, w_n
 
     def _diagnosis(self):
         if self.diagnosis is None:
@@ -435,11 +437,13 @@ class MapInspector(_Widgets):
             vmin, vmax = shared_range(w_m, w_n)
             src_rgb = to_rgb(w_m, vmin, vmax, cmap)
             tgt_rgb = to_rgb(w_n, vmin, vmax, cmap)
+            source_label = html.escape(indicator_panels(a, j)[1])
             self._set_colorbar(
                 cmap,
                 vmin,
                 vmax,
-                f"w<sub>{j + 1}</sub> on both shapes, one scale (s<sub>{j + 1}</sub> = {a.singular_values[j]:.3f}"
+                f"w<sub>{j + 1}</sub> on N and {source_label} on M, one scale (s<sub>{j + 1}</sub> = "
+                f"{a.singular_values[j]:.3f}, k = {a.k}"
                 + (", Dirichlet energy ratio" if a.operator == "conformal" else "")
                 + ")",
             )
@@ -460,11 +464,11 @@ class MapInspector(_Widgets):
         y = int(a.map[x])
         self.source_view.mark(x)
         self.target_view.mark(y)
-        w_m, w_n = self.current_values()
+        w_n = a.indicators(j).target_functions[:, 0]
         ratio = a.source_basis.mass[x] / a.target_basis.mass[y]
         self.readout.value = (
             f"{head}<br>vertex x = {x} on M → T(x) = {y} on N<br>"
-            f"w∘T(x) = {w_m[x]:.4g} = w(T(x)) = {w_n[y]:.4g}<br>"
+            f"w∘T(x) = w(T(x)) = {w_n[y]:.4g}<br>"
             f"local area ratio μ_M(x)/μ_N(T(x)) = {ratio:.3g}"
         )
 
@@ -495,6 +499,13 @@ class MapInspector(_Widgets):
         if self.view.value != "indicators":
             return plot_diagnosis(self._diagnosis(), path=path, **kwargs)
         return plot_analysis(self.analysis, index=self.selected_index, cmap=self.cmap_menu.value, path=path, **kwargs)
+
+    def save_html(self, path, **kwargs):
+        """One self-contained, offline HTML file of the indicator view (see :func:`mapwidget.viz.html.save_html`),
+        starting at the indicator shown now, in the current colour map."""
+        kwargs.setdefault("index", self.selected_index)
+        kwargs.setdefault("cmap", self.cmap)
+        save_html(self.analysis, path, **kwargs)
 
     def _snapshot_figure(self):
         if self.view.value in ("regions", "score"):

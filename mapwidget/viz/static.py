@@ -24,7 +24,15 @@ if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["plot_analysis", "plot_shapes", "plot_error_curves", "plot_singular_values", "draw_shape", "plot_diagnosis"]
+__all__ = [
+    "indicator_panels",
+    "plot_analysis",
+    "plot_shapes",
+    "plot_error_curves",
+    "plot_singular_values",
+    "draw_shape",
+    "plot_diagnosis",
+]
 
 
 def _light(v, f):
@@ -92,6 +100,23 @@ def plot_singular_values(ax: Axes, singular_values: ArrayLike, selected: int | N
     ax.grid(alpha=0.3)
 
 
+def indicator_panels(analysis: MapAnalysis, index: int) -> tuple[np.ndarray, str, np.ndarray, str]:
+    """What a view of indicator ``index`` shows: (values on M, their label, w on N, its label).
+
+    At the stretch end (s >= 1) M shows the exact pull-back ``w∘T``. At the
+    shrink end it shows the smooth counterpart ``Φ_M U_i`` instead (paper §4.2):
+    ``w∘T`` is near 0 wherever nothing maps, so the source would look empty.
+    Both are unit-norm functions, so one colour scale still serves both shapes.
+    """
+    index = index % analysis.k
+    shown = analysis.indicators(index)
+    j = index + 1
+    if analysis.singular_values[index] >= 1:
+        return shown.source_functions[:, 0], f"w{j}∘T", shown.target_functions[:, 0], f"w{j}"
+    smooth = analysis.source_basis.eigenvectors @ analysis.U[:, index]
+    return smooth, f"Φ_M U{j} (smooth counterpart of w{j}∘T)", shown.target_functions[:, 0], f"w{j}"
+
+
 def plot_analysis(
     analysis: MapAnalysis,
     index: int = 0,
@@ -101,6 +126,8 @@ def plot_analysis(
     figsize: tuple[float, float] = (12, 4.2),
     path: str | os.PathLike | None = None,
     dpi: int = 110,
+    *,
+    color_range: tuple[float, float] | None = None,
 ) -> Figure:
     """Figure of one indicator on both shapes plus the singular-value plot.
 
@@ -108,7 +135,11 @@ def plot_analysis(
     ----------
     analysis : MapAnalysis
     index : int
-        Which singular vector to show (0 = strongest stretch, -1 = strongest shrink).
+        Which singular vector to show (0 = strongest stretch, -1 = strongest
+        shrink). At the shrink end the source shows ``Φ_M U_i`` (see
+        :func:`indicator_panels`), labelled so.
+    color_range : (float, float), optional
+        The shared colour range; default symmetric about 0 over both shapes.
     path : str, optional
         Save the figure there.
 
@@ -120,17 +151,16 @@ def plot_analysis(
 
     k = analysis.k
     index = index % k
-    w_n = analysis.target_functions[:, index]
-    w_m = analysis.source_functions[:, index]
-    vmin, vmax = shared_range(w_m, w_n)
+    w_m, label_m, w_n, label_n = indicator_panels(analysis, index)
+    vmin, vmax = shared_range(w_m, w_n) if color_range is None else checked_range(color_range)
     fig = plt.figure(figsize=figsize)
     ax_m = fig.add_subplot(1, 3, 1, projection="3d")
     ax_n = fig.add_subplot(1, 3, 2, projection="3d")
     ax_s = fig.add_subplot(1, 3, 3)
     draw_shape(ax_m, analysis.source, w_m, vmin, vmax, cmap, elev, azim)
     draw_shape(ax_n, analysis.target, w_n, vmin, vmax, cmap, elev, azim)
-    ax_m.set_title(f"source M: $w_{{{index + 1}}}\\circ T$", fontsize=10)
-    ax_n.set_title(f"target N: $w_{{{index + 1}}}$", fontsize=10)
+    ax_m.set_title(f"source M: {label_m}", fontsize=10)
+    ax_n.set_title(f"target N: {label_n}", fontsize=10)
     plot_singular_values(ax_s, analysis.singular_values, selected=index)
     ax_s.set_title(f"singular values (k = {k})", fontsize=10)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
@@ -140,7 +170,7 @@ def plot_analysis(
         orientation="horizontal",
         fraction=0.05,
         pad=0.02,
-        label=f"$w_{{{index + 1}}}$ (shared scale)",
+        label=f"w{index + 1} and the source panel, one scale (s{index + 1} = {analysis.singular_values[index]:.3f}, k = {k})",
     )
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
@@ -150,7 +180,7 @@ def plot_analysis(
 def plot_shapes(
     panels: Sequence[tuple[Shape, ArrayLike, str]],
     ncols: int | None = None,
-    shared: bool = False,
+    shared: bool | Sequence = False,
     cmap: str = DEFAULT_CMAP,
     elev: float = 20,
     azim: float = -65,
@@ -159,6 +189,9 @@ def plot_shapes(
     colorbar: bool = True,
     path: str | os.PathLike | None = None,
     dpi: int = 110,
+    *,
+    color_range: tuple[float, float] | None = None,
+    colorbar_label: str | None = None,
 ) -> Figure:
     """A row (or grid) of shapes, each coloured by its own function.
 
@@ -168,9 +201,18 @@ def plot_shapes(
         Shape, per-vertex values and title of each panel.
     ncols : int, optional
         Panels per row; default all in one row.
-    shared : bool
-        One colour range for all panels (for functions that correspond, e.g. w
-        and w∘T); otherwise each panel gets its own (symmetric when signed).
+    shared : bool or sequence of labels
+        ``True``: one colour range for all panels (for functions that
+        correspond, e.g. w and w∘T). ``False``: each panel its own (symmetric
+        when signed). A sequence with one label per panel: panels with the same
+        label share a range and one colour bar, titled with the label (e.g. the
+        two panels of each column of a grid).
+    color_range : (float, float), optional
+        One range for every panel instead of the automatic ones.
+    colorbar : bool
+        Draw the colour bars: one per panel, per group, or one for all.
+    colorbar_label : str, optional
+        Title of the single bar when ``shared=True`` (default "shared scale").
     path : str, optional
         Save the figure there.
 
@@ -183,30 +225,53 @@ def plot_shapes(
     panels = list(panels)
     if not panels:
         raise ValueError("plot_shapes needs at least one (shape, values, title) panel")
+    if isinstance(shared, (bool, np.bool_)):
+        groups = [0] * len(panels) if shared else list(range(len(panels)))
+    else:
+        groups = list(shared)
+        if len(groups) != len(panels):
+            raise ValueError(f"shared has {len(groups)} labels but there are {len(panels)} panels; give one per panel")
+    fixed = None if color_range is None else checked_range(color_range)
     ncols = len(panels) if ncols is None else int(ncols)
     nrows = -(-len(panels) // ncols)
     fig = plt.figure(figsize=(panel_size * ncols, panel_size * nrows * 1.05))
     # 3D axes come with wide default margins; the shapes should fill their panels
-    fig.subplots_adjust(left=0, right=1, top=0.93, bottom=0.1 if colorbar else 0.0, wspace=0.0, hspace=0.12)
-    common = shared_range(*[v for _, v, _ in panels]) if shared else None
-    axes = []
-    for i, (shape, values, title) in enumerate(panels):
-        values = np.asarray(values, dtype=float)
-        if values.shape != (shape.n_vertices,):
+    fig.subplots_adjust(left=0, right=1, top=0.93, bottom=0.1 if colorbar else 0.0, wspace=0.0, hspace=0.2)
+    values = []
+    for i, (shape, v, title) in enumerate(panels):
+        v = np.asarray(v, dtype=float)
+        if v.shape != (shape.n_vertices,):
             raise ValueError(
-                f"panel {i} ({title!r}): values have shape {values.shape} but the shape has {shape.n_vertices} vertices"
+                f"panel {i} ({title!r}): values have shape {v.shape} but the shape has {shape.n_vertices} vertices"
             )
-        vmin, vmax = common if shared else shared_range(values)
+        values.append(v)
+    order = list(dict.fromkeys(groups))
+    ranges = {g: fixed or shared_range(*[v for v, h in zip(values, groups) if h == g]) for g in order}
+    axes = {g: [] for g in order}
+    for i, ((shape, _, title), v, g) in enumerate(zip(panels, values, groups)):
         ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
-        draw_shape(ax, shape, values, vmin, vmax, cmap, elev, azim, zoom)
+        draw_shape(ax, shape, v, *ranges[g], cmap, elev, azim, zoom)
         ax.set_title(title, fontsize=10)
-        axes.append(ax)
-        if colorbar and not shared:
-            sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
-            fig.colorbar(sm, ax=ax, orientation="horizontal", fraction=0.04, pad=0.0, shrink=0.7)
-    if colorbar and shared:
-        sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(*common))
-        fig.colorbar(sm, ax=axes, orientation="horizontal", fraction=0.04, pad=0.02, shrink=0.5, label="shared scale")
+        axes[g].append(ax)
+    if colorbar:
+        one = len(order) == 1 and len(panels) > 1
+        for g in order:
+            sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(*ranges[g]))
+            if one:
+                label = colorbar_label or "shared scale"
+            elif isinstance(g, str):
+                label = g
+            else:
+                label = None
+            fig.colorbar(
+                sm,
+                ax=axes[g],
+                orientation="horizontal",
+                fraction=0.04,
+                pad=0.02 if len(axes[g]) > 1 else 0.0,
+                shrink=0.5 if one else 0.7,
+                label=label,
+            )
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return fig

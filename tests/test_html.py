@@ -1,0 +1,128 @@
+"""inspector.save_html: one offline file, tested in headless Chromium from file:// with the network blocked."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import mapwidget as mw
+from mapwidget import datasets
+
+CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
+NAME = "<img src=x onerror=alert(1)>"
+# share of non-background pixels and a hash of one canvas (drawn into a 2-D canvas to read it)
+PIXELS = """(id) => {
+  const c = document.getElementById(id), t = document.createElement("canvas");
+  t.width = c.width; t.height = c.height;
+  const g = t.getContext("2d"); g.drawImage(c, 0, 0);
+  const d = g.getImageData(0, 0, t.width, t.height).data;
+  let n = 0, h = 0;
+  for (let i = 0; i < d.length; i += 4) {
+    if (Math.abs(d[i] - 233) + Math.abs(d[i + 1] - 235) + Math.abs(d[i + 2] - 239) > 30) n++;
+    h = (h * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) >>> 0;
+  }
+  return [n / (d.length / 4), h];
+}"""
+
+
+@pytest.fixture(scope="module")
+def page_file(tmp_path_factory):
+    d = datasets.demo_pair(subdivisions=3)
+    source = mw.Shape(d.source.vertices, d.source.faces, name=NAME)
+    analysis = mw.analyze_map(source, d.target, d.map, k=20)
+    path = tmp_path_factory.mktemp("html") / "inspector.html"
+    mw.save_html(analysis, path)
+    return path, analysis
+
+
+def test_the_page_is_self_contained(page_file):
+    path, analysis = page_file
+    text = path.read_text()
+    assert "http://" not in text.replace("http://www.w3.org", "") and "https://" not in text.split("<script>")[0]
+    assert "<img" not in text.split("<script")[0]  # the name is data, not markup
+    assert text.count("<script") == 3 and "THREE" in text
+    # the vendored library ships with its licence
+    vendor = Path(mw.viz.html.__file__).parent / "vendor"
+    assert "MIT License" in (vendor / "LICENSE-three.txt").read_text()
+    with pytest.raises(ValueError, match="does not exist"):
+        mw.save_html(analysis, path.parent / "missing" / "x.html")
+
+
+@pytest.mark.ui
+def test_the_page_works_offline_in_chromium(page_file):
+    if not Path(CHROMIUM).exists():
+        pytest.fail(f"{CHROMIUM} is missing: scripts/test.sh installs Debian's chromium")
+    from playwright.sync_api import sync_playwright
+
+    path, analysis = page_file
+    with sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=CHROMIUM,
+            headless=True,
+            args=["--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
+        )
+        context = browser.new_context()
+        outside = []
+
+        def block(route):
+            if route.request.url.startswith("file://"):
+                route.continue_()
+            else:  # no network at all: anything else is refused and recorded
+                outside.append(route.request.url)
+                route.abort()
+
+        context.route("**/*", block)
+        page = context.new_page()
+        errors, dialogs, console_errors = [], [], []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.on("dialog", lambda dialog: (dialogs.append(dialog.message), dialog.dismiss()))
+        page.on("console", lambda m: console_errors.append(m.text) if m.type in ("error", "warning") else None)
+        page.goto(path.as_uri())
+        page.wait_for_timeout(1000)
+        source, target = page.evaluate(PIXELS, "canvas-source"), page.evaluate(PIXELS, "canvas-target")
+        assert source[0] > 0.03 and target[0] > 0.03, (source, target)  # both shapes are drawn
+        # the menu holds the top and bottom indicators with their singular values
+        labels = page.eval_on_selector_all("#which option", "els => els.map(e => e.textContent)")
+        s = analysis.singular_values
+        assert labels[0] == f"stretch: #1, s = {s[0]:.3f}" and labels[5] == f"shrink: #20, s = {s[-1]:.3f}"
+        page.select_option("#which", "5")
+        page.wait_for_timeout(300)
+        after = page.evaluate(PIXELS, "canvas-source")
+        assert after[1] != source[1]  # the control changed the colours
+        assert "Φ_M U20" in page.text_content("#barlabel")  # the shrink end is labelled as such
+        page.check("#global")
+        page.wait_for_timeout(300)
+        assert page.evaluate(PIXELS, "canvas-source")[1] != after[1]
+        assert "global view" in page.text_content("#barlabel")
+        # one orbit turns both cameras
+        box = page.locator("#canvas-source").bounding_box()
+        before_drag = page.evaluate(PIXELS, "canvas-target")[1]
+        page.mouse.move(box["x"] + 200, box["y"] + 190)
+        page.mouse.down()
+        page.mouse.move(box["x"] + 280, box["y"] + 190, steps=5)
+        page.mouse.up()
+        page.wait_for_timeout(200)
+        assert page.evaluate(PIXELS, "canvas-target")[1] != before_drag
+        assert NAME in page.text_content("#title") and page.locator("img").count() == 0
+        browser.close()
+    assert errors == [] and dialogs == [] and console_errors == [] and outside == []
+
+
+def test_inspector_save_html_starts_at_its_view(tmp_path):
+    pytest.importorskip("pythreejs")
+    d = datasets.demo_pair(subdivisions=2)
+    ins = mw.MapInspector(d.source, d.target, d.map, k=10, k_max=20)
+    ins.end.value = "shrink"
+    ins.cmap = "viridis"
+    ins.save_html(tmp_path / "view.html")
+    text = (tmp_path / "view.html").read_text()
+    data = text.split('<script type="application/json" id="data">')[1].split("</script>")[0]
+    import json
+
+    payload = json.loads(data)
+    assert payload["cmap"] == "viridis"
+    assert payload["functions"][payload["selected"]]["position"] == ins.analysis.k - 1
+    assert np.allclose(payload["singular_values"], ins.analysis.singular_values)
