@@ -25,7 +25,7 @@ from .deps import require
 from .html import save_html
 from .plot import SingularValuePlot, agg_figure, canvas_png, colorbar_png
 from .scene import ShapeView
-from .static import indicator_panels, plot_analysis, plot_diagnosis, plot_shapes, score_range
+from .static import indicator_panels, plot_analysis, plot_diagnosis, plot_shapes, score_range, sv_title
 
 __all__ = ["MapInspector", "CollectionInspector", "CompareInspector"]
 
@@ -426,7 +426,7 @@ class MapInspector(_Widgets):
                 self._set_colorbar(SCORE_CMAP, *bar)
             self.source_view.set_colors(src_rgb)
             self.target_view.set_colors(tgt_rgb)
-            self.sv_image.value = self.sv_plot.render(a.singular_values, j, title=f"singular values, k = {a.k}")
+            self.sv_image.value = self.sv_plot.render(a.singular_values, j, title=sv_title(a))
             self._update_diagnosis_readout()
             return
         if self.global_view.value:
@@ -449,7 +449,7 @@ class MapInspector(_Widgets):
             )
         self.source_view.set_colors(src_rgb)
         self.target_view.set_colors(tgt_rgb)
-        self.sv_image.value = self.sv_plot.render(a.singular_values, j, title=f"singular values, k = {a.k}")
+        self.sv_image.value = self.sv_plot.render(a.singular_values, j, title=sv_title(a))
         self._update_readout(j)
 
     def _update_readout(self, j):

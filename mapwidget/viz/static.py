@@ -100,6 +100,11 @@ def plot_singular_values(ax: Axes, singular_values: ArrayLike, selected: int | N
     ax.grid(alpha=0.3)
 
 
+def sv_title(analysis: MapAnalysis) -> str:
+    """What each k of an analysis is, for the singular-value plot's title."""
+    return f"singular values at scale k = {analysis.k}\n(bases: {analysis.k} functions on N, {analysis.k_source} on M)"
+
+
 def indicator_panels(analysis: MapAnalysis, index: int) -> tuple[np.ndarray, str, np.ndarray, str]:
     """What a view of indicator ``index`` shows: (values on M, their label, w on N, its label).
 
@@ -162,7 +167,7 @@ def plot_analysis(
     ax_m.set_title(f"source M: {label_m}", fontsize=10)
     ax_n.set_title(f"target N: {label_n}", fontsize=10)
     plot_singular_values(ax_s, analysis.singular_values, selected=index)
-    ax_s.set_title(f"singular values (k = {k})", fontsize=10)
+    ax_s.set_title(sv_title(analysis), fontsize=10)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
     fig.colorbar(
         sm,
