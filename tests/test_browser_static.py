@@ -1,0 +1,110 @@
+"""Every committed notebook opened without running it, in JupyterLab and in Notebook 7:
+a picture where each inspector is (the PNG in its display bundle), no widget error."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.ui
+
+ROOT = Path(__file__).resolve().parent.parent
+CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+WIDGET = "application/vnd.jupyter.widget-view+json"
+
+
+def _pictures(path):
+    """(outputs with a PNG, of which widget outputs) in a committed notebook."""
+    cells = json.loads(path.read_text())["cells"]
+    outputs = [o for c in cells if c["cell_type"] == "code" for o in c["outputs"]]
+    png = [o for o in outputs if "image/png" in o.get("data", {})]
+    return len(png), sum(WIDGET in o["data"] for o in png)
+
+
+@pytest.fixture(scope="module", params=["lab", "notebook"])
+def server(request, tmp_path_factory):
+    if not Path(CHROMIUM).exists():
+        pytest.fail(f"{CHROMIUM} is missing: the browser tests need Debian's chromium (scripts/test.sh installs it)")
+    root = tmp_path_factory.mktemp(f"static-{request.param}")
+    for path in NOTEBOOKS:
+        shutil.copy(path, root / path.name)
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(root / ".config"), JUPYTER_RUNTIME_DIR=str(root / ".runtime"))
+    module = "jupyterlab" if request.param == "lab" else "notebook"
+    cmd = [
+        sys.executable,
+        "-m",
+        module,
+        "--no-browser",
+        f"--port={port}",
+        "--ServerApp.ip=127.0.0.1",
+        "--IdentityProvider.token=",
+        "--ServerApp.password=",
+        f"--ServerApp.root_dir={root}",
+        "--allow-root",
+    ]
+    log = open(root / "server.log", "w")
+    proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
+    base = f"http://127.0.0.1:{port}"
+    for _ in range(180):
+        try:
+            urllib.request.urlopen(f"{base}/api/status", timeout=2)
+            break
+        except OSError:
+            time.sleep(0.5)
+    else:
+        proc.kill()
+        pytest.fail(f"jupyter {module} did not start: {(root / 'server.log').read_text()[-2000:]}")
+    yield request.param, base
+    proc.terminate()
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+    log.close()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=["--no-sandbox"])
+        yield b
+        b.close()
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_committed_notebook_shows_its_pictures_unrun(server, browser, path):
+    front_end, base = server
+    expected, widgets = _pictures(path)
+    if front_end == "lab":
+        url = f"{base}/lab/workspaces/{path.stem}/tree/{path.name}"
+    else:
+        url = f"{base}/notebooks/{path.name}"
+    page = browser.new_page(viewport={"width": 1300, "height": 1000})
+    try:
+        page.goto(url)
+        images = page.locator(".jp-OutputArea-output img")
+        deadline = time.time() + 60
+        while images.count() < expected and time.time() < deadline:
+            page.wait_for_timeout(500)
+        page.wait_for_timeout(1000)  # the widget renderer has had its chance to replace the picture
+        text = page.inner_text("body")
+        assert "Error displaying widget" not in text and "model not found" not in text
+        # every picture is there, the inspectors' ones included (no kernel has made their models)
+        assert images.count() == expected, (front_end, path.name, images.count(), expected, widgets)
+    finally:
+        page.close()
