@@ -350,28 +350,30 @@ def build_parser():
         epilog="example: mapwidget demo --output demo.png",
     )
     d.set_defaults(func=_demo)
-    a = sub.add_parser(
-        "analyze",
-        parents=[common],
-        help="analyse a map between two mesh files",
-        formatter_class=fmt,
-        epilog="example: mapwidget analyze lion.off cat.off lion2cat.txt --base 0 --k 30 -o lion2cat.png",
-    )
-    a.add_argument("source", help="source mesh M (OFF, OBJ, PLY; STL corners are merged)")
-    a.add_argument("target", help="target mesh N")
-    a.add_argument("map", help="map M -> N: one target index per source vertex (text or .npy)")
-    a.add_argument(
+    # the inputs of every command that reads a pair and a map from files
+    map_files = argparse.ArgumentParser(add_help=False)
+    map_files.add_argument("source", help="source mesh M (OFF, OBJ, PLY; STL corners are merged)")
+    map_files.add_argument("target", help="target mesh N")
+    map_files.add_argument("map", help="map M -> N: one target index per source vertex (text or .npy)")
+    map_files.add_argument(
         "--base",
         type=int,
         default=0,
         choices=(0, 1),
         help="index of the first vertex in the map file (1 for Matlab files)",
     )
-    a.add_argument(
+    map_files.add_argument(
         "--column",
         type=int,
         default=None,
         help="column of a multi-column map file (default: the first, with a warning)",
+    )
+    a = sub.add_parser(
+        "analyze",
+        parents=[map_files, common],
+        help="analyse a map between two mesh files",
+        formatter_class=fmt,
+        epilog="example: mapwidget analyze lion.off cat.off lion2cat.txt --base 0 --k 30 -o lion2cat.png",
     )
     a.add_argument("--k-source", type=int, default=None, help="basis size on the source (default: max(10k, 100))")
     a.add_argument("--measure", default="area", choices=tuple(MEASURES), help="vertex measure")
@@ -381,15 +383,11 @@ def build_parser():
     a.set_defaults(func=_analyze)
     g = sub.add_parser(
         "diagnose",
+        parents=[map_files],
         help="where is a map wrong: score, problem regions, orientation",
         formatter_class=fmt,
         epilog="example: mapwidget diagnose A.off B.off A_B.map --base 1 --truth A.vts B.vts -o report.html",
     )
-    g.add_argument("source", help="source mesh M")
-    g.add_argument("target", help="target mesh N")
-    g.add_argument("map", help="map M -> N: one target index per source vertex")
-    g.add_argument("--base", type=int, default=0, choices=(0, 1), help="first index in the map files (1 for Matlab)")
-    g.add_argument("--column", type=int, default=None, help="column of a multi-column map file")
     g.add_argument("--reverse", help="a map N -> M (same --base): adds the round trip")
     g.add_argument("--truth", nargs=2, metavar=("VTS_SOURCE", "VTS_TARGET"), help="ground truth as two .vts files")
     g.add_argument("--k", type=int, default=30, help="scale of the indicator signal")

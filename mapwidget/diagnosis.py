@@ -61,7 +61,6 @@ import json
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import ArrayLike
 from scipy.sparse.csgraph import connected_components, dijkstra
 
@@ -113,9 +112,7 @@ _ANCHOR_VERSION = 1
 
 def _neighbour_average(shape: Shape, f: np.ndarray, rings: int = SMOOTHING_RINGS) -> np.ndarray:
     """``f`` averaged ``rings`` times over each vertex and its edge neighbours."""
-    a = shape.graph.copy()
-    a.data[:] = 1.0
-    a = (a + sp.eye(shape.n_vertices, format="csr")).tocsr()
+    a = shape.closed_adjacency  # built once per shape, reused by every call and map
     degree = np.asarray(a.sum(axis=1)).ravel()
     for _ in range(rings):
         f = (a @ f) / degree
@@ -518,7 +515,8 @@ def diagnose_map(
     """
     source = as_shape(source, "source")
     target = as_shape(target, "target")
-    t = check_map(t, source.n_vertices, target.n_vertices)
+    # analyze_map checks the map again and warns about its coverage; warn once
+    t = check_map(t, source.n_vertices, target.n_vertices, warn_coverage=analysis is not None)
     rev = _check_reverse(reverse, source, target)
     if analysis is None:
         analysis = analyze_map(source, target, t, k=k, measure=measure, cache=cache, progress=progress)

@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike
 from .analysis import MapAnalysis
 from .diagnosis import MapDiagnosis, diagnose_map
 from .io import ShapeLike, as_shape, load_map, load_shape, map_from_vts
-from .metrics import coverage, error_curve, orthogonality_error
+from .metrics import ErrorCurve, coverage, error_curve, orthogonality_error
 from .progress import progress_bar
 from .solvers import parallel_calls
 
@@ -69,8 +69,8 @@ def map_row(
     *,
     k: int = 30,
     cache: bool = True,
-) -> tuple[dict, MapAnalysis, MapDiagnosis]:
-    """The row fields of one map, with the analysis and diagnosis they came from."""
+) -> tuple[dict, MapAnalysis, MapDiagnosis, ErrorCurve | None]:
+    """The row fields of one map, with the analysis, diagnosis and error curve (or None) they came from."""
     d = diagnose_map(source, target, t, k=k, cache=cache, progress=False)
     a = d.analysis
     row = {
@@ -86,11 +86,12 @@ def map_row(
         "mean_error": None,
         "curve_auc": None,
     }
+    curve = None
     if t_true is not None:
         curve = error_curve(d.target, d.map, t_true, mask=mask)
         row["mean_error"] = curve.mean_error
         row["curve_auc"] = curve.auc
-    return row, a, d
+    return row, a, d, curve
 
 
 def compare_maps(
@@ -209,16 +210,13 @@ def _evaluate_one(row, k, cache):
         truth = mask = None
         if row["truth"] is not None:
             truth, mask = map_from_vts(row["truth"][0], row["truth"][1], source.n_vertices)
-        fields, _, d = map_row(source, target, t, truth, mask, k=k, cache=cache)
+        fields, _, d, curve = map_row(source, target, t, truth, mask, k=k, cache=cache)
     except (ValueError, OSError) as exc:
         where = f"{row['pairs_file']}, line {row['line']}: " if "pairs_file" in row else ""
         message = where + str(exc).splitlines()[0]
         return {**label, "status": "failed", "error": message, **dict.fromkeys(ROW_FIELDS)}, None
-    curve = None
-    if truth is not None:
-        c = error_curve(d.target, d.map, truth, mask=mask)
-        curve = (c.thresholds, c.fraction)
-    thumb = {"vertices": d.source.vertices, "faces": d.source.faces, "score": d.score, "curve": curve}
+    drawn = None if curve is None else (curve.thresholds, curve.fraction)
+    thumb = {"vertices": d.source.vertices, "faces": d.source.faces, "score": d.score, "curve": drawn}
     return {**label, "status": "ok", "error": "", **fields}, thumb
 
 

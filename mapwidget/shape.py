@@ -188,6 +188,13 @@ class Shape:
         return (g + g.T).tocsr()
 
     @cached_property
+    def closed_adjacency(self):
+        """(n, n) sparse 0/1 matrix: each vertex's edge neighbours and itself."""
+        a = self.graph.copy()
+        a.data[:] = 1.0
+        return (a + sp.eye(self.n_vertices, format="csr")).tocsr()
+
+    @cached_property
     def component_labels(self):
         """(n_vertices,) int ndarray: connected component of each vertex."""
         return connected_components(self.graph, directed=False)[1]

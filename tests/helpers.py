@@ -47,3 +47,78 @@ def fresh_venv(path, drop=()):
         PATH=f"{bindir}{os.pathsep}{env.get('PATH', '')}", PIP_DISABLE_PIP_VERSION_CHECK="1", MAPWIDGET_PROGRESS="off"
     )
     return bindir / "python", env
+
+
+def run_cli(*args, cwd=None, **kwargs):
+    """``python -m mapwidget ARGS`` in a subprocess; the CompletedProcess, output as text."""
+    import subprocess
+    import sys
+
+    return subprocess.run(
+        [sys.executable, "-m", "mapwidget", *map(str, args)], capture_output=True, text=True, cwd=cwd, **kwargs
+    )
+
+
+def start_jupyter(root, front_end):
+    """A JupyterLab (``"lab"``) or Notebook 7 server on 127.0.0.1 serving ``root``, no token.
+
+    Returns ``(process, base_url)`` once the server answers; fails the test with
+    the end of its log if it does not start. Stop it with :func:`stop_jupyter`.
+    """
+    import socket
+    import subprocess
+    import sys
+    import time
+    import urllib.request
+
+    import pytest
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = dict(
+        os.environ,
+        MAPWIDGET_PROGRESS="off",
+        JUPYTER_CONFIG_DIR=str(Path(root) / ".config"),
+        JUPYTER_RUNTIME_DIR=str(Path(root) / ".runtime"),
+    )
+    module = "jupyterlab" if front_end == "lab" else "notebook"
+    cmd = [
+        sys.executable,
+        "-m",
+        module,
+        "--no-browser",
+        f"--port={port}",
+        "--ServerApp.ip=127.0.0.1",
+        "--IdentityProvider.token=",
+        "--ServerApp.password=",
+        f"--ServerApp.root_dir={root}",
+        "--expose-app-in-browser",
+        "--ServerApp.disable_check_xsrf=True",
+        "--allow-root",
+    ]
+    log_path = Path(root) / "server.log"
+    with open(log_path, "w") as log:
+        proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
+    base = f"http://127.0.0.1:{port}"
+    deadline = time.time() + 90
+    while time.time() < deadline:
+        try:
+            urllib.request.urlopen(f"{base}/api/status", timeout=2)
+            return proc, base
+        except OSError:
+            if proc.poll() is not None:
+                break
+            time.sleep(0.5)
+    proc.kill()
+    pytest.fail(f"jupyter {module} did not start: {log_path.read_text()[-2000:]}")
+
+
+def stop_jupyter(proc):
+    import subprocess
+
+    proc.terminate()
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()

@@ -10,15 +10,13 @@ from __future__ import annotations
 
 import io
 import os
-import socket
-import subprocess
-import sys
 import time
-import urllib.request
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+from helpers import start_jupyter, stop_jupyter
 
 pytestmark = pytest.mark.ui
 
@@ -27,12 +25,6 @@ CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
 ARTIFACTS = ROOT / "artifacts" / "ui"
 CANVAS = (400, 360)
 BAD_TEXT = ("Error displaying widget", "can not be instantiated", "Failed to load model class")
-
-
-def _free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture(scope="module", params=["lab", "notebook"])
@@ -53,45 +45,7 @@ def server(request, tmp_path_factory):
     empty = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])
     empty.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     nbformat.write(empty, root / "baseline.ipynb")
-    port = _free_port()
-    env = dict(
-        os.environ,
-        MAPWIDGET_PROGRESS="off",
-        JUPYTER_CONFIG_DIR=str(root / ".config"),
-        JUPYTER_RUNTIME_DIR=str(root / ".runtime"),
-    )
-    module = "jupyterlab" if request.param == "lab" else "notebook"
-    cmd = [
-        sys.executable,
-        "-m",
-        module,
-        "--no-browser",
-        f"--port={port}",
-        "--ServerApp.ip=127.0.0.1",
-        "--IdentityProvider.token=",
-        "--ServerApp.password=",
-        f"--ServerApp.root_dir={root}",
-        "--expose-app-in-browser",
-        "--ServerApp.disable_check_xsrf=True",
-        "--allow-root",
-    ]
-    log = open(root / "server.log", "w")
-    proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
-    base = f"http://127.0.0.1:{port}"
-    deadline = time.time() + 90
-    while time.time() < deadline:
-        try:
-            urllib.request.urlopen(f"{base}/api/status", timeout=2)
-            break
-        except OSError:
-            if proc.poll() is not None:
-                break
-            time.sleep(0.5)
-    else:
-        proc.kill()
-        pytest.fail(f"jupyter {module} did not start: {(root / 'server.log').read_text()[-2000:]}")
-    if proc.poll() is not None:
-        pytest.fail(f"jupyter {module} exited: {(root / 'server.log').read_text()[-2000:]}")
+    proc, base = start_jupyter(root, request.param)
     collection = nbformat.v4.new_notebook(
         cells=[
             nbformat.v4.new_code_cell(
@@ -128,12 +82,7 @@ def server(request, tmp_path_factory):
     else:
         url, baseline_url = f"{base}/notebooks/quickstart.ipynb", f"{base}/notebooks/baseline.ipynb"
     yield request.param, url, baseline_url
-    proc.terminate()
-    try:
-        proc.wait(10)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-    log.close()
+    stop_jupyter(proc)
 
 
 def _launch(p):

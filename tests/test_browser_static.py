@@ -6,14 +6,12 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import socket
-import subprocess
-import sys
 import time
-import urllib.request
 from pathlib import Path
 
 import pytest
+
+from helpers import start_jupyter, stop_jupyter
 
 pytestmark = pytest.mark.ui
 
@@ -38,42 +36,9 @@ def server(request, tmp_path_factory):
     root = tmp_path_factory.mktemp(f"static-{request.param}")
     for path in NOTEBOOKS:
         shutil.copy(path, root / path.name)
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(root / ".config"), JUPYTER_RUNTIME_DIR=str(root / ".runtime"))
-    module = "jupyterlab" if request.param == "lab" else "notebook"
-    cmd = [
-        sys.executable,
-        "-m",
-        module,
-        "--no-browser",
-        f"--port={port}",
-        "--ServerApp.ip=127.0.0.1",
-        "--IdentityProvider.token=",
-        "--ServerApp.password=",
-        f"--ServerApp.root_dir={root}",
-        "--allow-root",
-    ]
-    log = open(root / "server.log", "w")
-    proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
-    base = f"http://127.0.0.1:{port}"
-    for _ in range(180):
-        try:
-            urllib.request.urlopen(f"{base}/api/status", timeout=2)
-            break
-        except OSError:
-            time.sleep(0.5)
-    else:
-        proc.kill()
-        pytest.fail(f"jupyter {module} did not start: {(root / 'server.log').read_text()[-2000:]}")
+    proc, base = start_jupyter(root, request.param)
     yield request.param, base
-    proc.terminate()
-    try:
-        proc.wait(10)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-    log.close()
+    stop_jupyter(proc)
 
 
 @pytest.fixture(scope="module")

@@ -10,11 +10,9 @@ import pytest
 import mapwidget as mw
 from mapwidget import cli, datasets
 
+from helpers import run_cli
 
-def _run(*args, cwd=None, **kwargs):
-    return subprocess.run(
-        [sys.executable, "-m", "mapwidget", *map(str, args)], capture_output=True, text=True, cwd=cwd, **kwargs
-    )
+_run = run_cli
 
 
 @pytest.fixture(scope="module")

@@ -265,3 +265,16 @@ def test_regions_name_where_to_look(creature):
     assert first.source_center in first.vertices and first.image_center in first.image
     assert f"around vertex {first.image_center}" in first.describe()
     assert first.to_dict()["image_center"] == first.image_center
+
+
+def test_low_coverage_is_warned_once(creature):
+    import warnings
+
+    shape, _ = creature
+    t = np.zeros(shape.n_vertices, dtype=int)
+    t[: shape.n_vertices // 2] = np.arange(20)[np.arange(shape.n_vertices // 2) % 20]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        mw.diagnose_map(shape, shape, t)
+    coverage = [w for w in caught if issubclass(w.category, mw.MapWarning) and "reaches only" in str(w.message)]
+    assert len(coverage) == 1

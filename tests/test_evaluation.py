@@ -2,7 +2,6 @@
 comparing maps, evaluating a dataset from a CSV, exports."""
 
 import csv
-import subprocess
 import sys
 import types
 
@@ -13,6 +12,8 @@ import scipy.sparse as sp
 import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.spectrum import as_basis
+
+from helpers import run_cli
 
 
 @pytest.fixture(scope="module")
@@ -210,8 +211,7 @@ def dataset(tmp_path_factory):
     return folder
 
 
-def _cli(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "mapwidget", *map(str, args)], capture_output=True, text=True, cwd=cwd)
+_cli = run_cli
 
 
 def test_evaluate_writes_summary_and_report(dataset):
