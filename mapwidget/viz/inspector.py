@@ -32,6 +32,17 @@ __all__ = ["MapInspector", "CollectionInspector", "CompareInspector"]
 CMAPS = ("RdBu_r", "coolwarm", "viridis", "magma", "PiYG")
 
 
+def _plot_layout():
+    """Layout of a 360 x 260 plot image beside the controls.
+
+    A flex row stretches its items to the row's height by default, which
+    stretched the plot vertically next to the taller control column.
+    """
+    import ipywidgets as w
+
+    return w.Layout(width="360px", height="260px", align_self="flex-start", object_fit="contain")
+
+
 class _Widgets:
     """What both inspectors share: display, and callbacks that report errors in place."""
 
@@ -211,7 +222,7 @@ class MapInspector(_Widgets):
         )
         self.link_cameras = w.Checkbox(value=True, description="link cameras", style={"description_width": "initial"})
         self.sv_plot = SingularValuePlot()
-        self.sv_image = w.Image(format="png", layout=w.Layout(width="360px"))
+        self.sv_image = w.Image(format="png", layout=_plot_layout())
         self.colorbar = w.Image(format="png", layout=w.Layout(width=f"{width}px", height="18px"))
         self.colorbar_low = w.HTML(layout=w.Layout(width="90px"))
         self.colorbar_high = w.HTML(layout=w.Layout(width="90px"))
@@ -558,7 +569,7 @@ class CollectionInspector(_Widgets):
         self.map_menu = w.Dropdown(options=[("most distorting", -1)] + names, value=-1, description="source")
         self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
         self.source_box = w.Box()
-        self.bars = w.Image(format="png", layout=w.Layout(width="360px"))
+        self.bars = w.Image(format="png", layout=_plot_layout())
         self.readout = w.HTML()
         self.status = w.HTML()
         for control in (self.function, self.map_menu, self.cmap_menu):
