@@ -76,7 +76,7 @@ def main():
     for r in range(args.repeats):
         cap.reset()
         t0 = time.perf_counter()
-        ins.index.value = 1 + (r + 1) % 30
+        ins.index = 1 + (r + 1) % 30
         times.append(time.perf_counter() - t0)
         sent.append(cap.bytes)
 

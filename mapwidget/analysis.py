@@ -19,6 +19,7 @@ from .fmap import functional_map, pullback, spectral_to_pointwise
 from .io import ShapeLike, as_shape
 from .measures import DEFAULT_HKS_TIME, MeasureLike
 from .metrics import area_distortion, distance_unit, errors_at, orthogonality_error, truth_vertices
+from .progress import progress_bar
 from .shape import Shape, check_map
 from .solvers import parallel_calls, sign_flips
 from .spectrum import LaplaceBasis, as_basis, laplace_basis
@@ -887,7 +888,10 @@ def analyze_collection(
     opts = dict(normalize=normalize, hks_time=hks_time, solver=solver, cache=cache, progress=progress)
     tb = laplace_basis(target, k, mt, **opts)
     ks = [max(k, default_k_source(k, s.n_vertices)) if k_source is None else int(k_source) for s in sources]
-    bases = parallel_calls(partial(laplace_basis, **opts), [(s, kk, ms) for s, kk in zip(sources, ks)], n_jobs)
+    calls = [(s, kk, ms) for s, kk in zip(sources, ks)]
+    # parallel workers draw no bars of their own (see parallel_calls): this one counts the shapes
+    with progress_bar(len(calls), "eigenbases of the sources", progress, unit="shape") as bar:
+        bases = parallel_calls(partial(laplace_basis, **opts), calls, n_jobs, on_result=lambda: bar.update(1))
     labels = (_measure_label(ms), _measure_label(mt))
     analyses = [
         MapAnalysis(s, target, t, b, tb, k=k, measure=labels, _checked=True) for s, t, b in zip(sources, maps, bases)

@@ -28,7 +28,7 @@ comparison. See :func:`slicing_eigenpairs`.
 from __future__ import annotations
 
 import os
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 
 import numpy as np
 import scipy.linalg as la
@@ -36,6 +36,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 from joblib import Parallel, delayed, effective_n_jobs
 from threadpoolctl import threadpool_limits
+
+from .progress import quiet_progress
 
 __all__ = [
     "solve_eigenproblem",
@@ -263,8 +265,8 @@ def limited_blas(threads):
         yield
 
 
-def _call_with_blas_threads(fn, threads, args):
-    with limited_blas(threads):
+def _call_with_blas_threads(fn, threads, args, quiet=False):
+    with limited_blas(threads), quiet_progress() if quiet else nullcontext():
         return fn(*args)
 
 
@@ -273,8 +275,9 @@ def parallel_calls(fn, calls, n_jobs, on_result=None):
 
     ``n_jobs=1`` runs the calls here, with BLAS as it is. Otherwise joblib runs
     them (in whatever backend is configured, Dask included), each under
-    :func:`blas_threads_per_job` threads when more than one job runs at once.
-    ``on_result`` is called once per finished call (for a progress bar).
+    :func:`blas_threads_per_job` threads when more than one job runs at once,
+    and with progress bars off (:func:`mapwidget.progress.quiet_progress`).
+    ``on_result`` is called once per finished call (for the caller's bar).
     """
     calls = list(calls)
     done = on_result or (lambda: None)
@@ -289,7 +292,7 @@ def parallel_calls(fn, calls, n_jobs, on_result=None):
     results = []
     # results come back in order, each as soon as it and those before it are done
     for result in Parallel(n_jobs=n_jobs, return_as="generator")(
-        delayed(_call_with_blas_threads)(fn, threads, args) for args in calls
+        delayed(_call_with_blas_threads)(fn, threads, args, jobs > 1) for args in calls
     ):
         results.append(result)
         done()

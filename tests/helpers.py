@@ -59,8 +59,10 @@ def run_cli(*args, cwd=None, **kwargs):
     )
 
 
-def start_jupyter(root, front_end):
+def start_jupyter(root, front_end, progress=False):
     """A JupyterLab (``"lab"``) or Notebook 7 server on 127.0.0.1 serving ``root``, no token.
+
+    Kernels run with progress bars off unless ``progress`` (bars as a user sees them).
 
     Returns ``(process, base_url)`` once the server answers; fails the test with
     the end of its log if it does not start. Stop it with :func:`stop_jupyter`.
@@ -78,7 +80,7 @@ def start_jupyter(root, front_end):
         port = s.getsockname()[1]
     env = dict(
         os.environ,
-        MAPWIDGET_PROGRESS="off",
+        MAPWIDGET_PROGRESS="on" if progress else "off",
         JUPYTER_CONFIG_DIR=str(Path(root) / ".config"),
         JUPYTER_RUNTIME_DIR=str(Path(root) / ".runtime"),
     )
@@ -122,3 +124,55 @@ def stop_jupyter(proc):
         proc.wait(10)
     except subprocess.TimeoutExpired:
         proc.kill()
+
+
+# -- the browser tests ----------------------------------------------------------------
+
+CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
+
+#: True once the current notebook's kernel is idle (JupyterLab and Notebook 7 with
+#: ``--expose-app-in-browser``).
+KERNEL_IDLE_JS = """() => {
+    const app = window.jupyterapp;
+    if (!app) return false;
+    const w = app.shell.currentWidget;
+    const ctx = w && w.sessionContext;
+    const k = ctx && ctx.session && ctx.session.kernel;
+    return !!k && k.status === 'idle';
+}"""
+
+
+def require_chromium():
+    """Fail (not skip) when Debian's chromium is missing: scripts/test.sh installs it."""
+    import pytest
+
+    if not Path(CHROMIUM).exists():
+        pytest.fail(f"{CHROMIUM} is missing: the browser tests need Debian's chromium (scripts/test.sh installs it)")
+
+
+def launch_chromium(playwright):
+    """Headless Debian Chromium with software WebGL (SwiftShader), quiet about updates."""
+    return playwright.chromium.launch(
+        executable_path=CHROMIUM,
+        headless=True,
+        args=[
+            "--no-sandbox",
+            "--use-gl=angle",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+        ],
+    )
+
+
+def png_array(png_bytes):
+    """(h, w, 3) float array of a PNG (a screenshot)."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png_bytes)).convert("RGB"), dtype=np.float64)

@@ -8,7 +8,6 @@ cells, and checks what a person would see. Screenshots go to
 
 from __future__ import annotations
 
-import io
 import os
 import time
 from pathlib import Path
@@ -16,12 +15,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from helpers import start_jupyter, stop_jupyter
+from helpers import KERNEL_IDLE_JS, launch_chromium, png_array, require_chromium, start_jupyter, stop_jupyter
 
 pytestmark = pytest.mark.ui
 
 ROOT = Path(__file__).resolve().parent.parent
-CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
 ARTIFACTS = ROOT / "artifacts" / "ui"
 CANVAS = (400, 360)
 BAD_TEXT = ("Error displaying widget", "can not be instantiated", "Failed to load model class")
@@ -29,8 +27,7 @@ BAD_TEXT = ("Error displaying widget", "can not be instantiated", "Failed to loa
 
 @pytest.fixture(scope="module", params=["lab", "notebook"])
 def server(request, tmp_path_factory):
-    if not Path(CHROMIUM).exists():
-        pytest.fail(f"{CHROMIUM} is missing: the browser tests need Debian's chromium (scripts/test.sh installs it)")
+    require_chromium()
     root = tmp_path_factory.mktemp(f"jupyter-{request.param}")
     import nbformat
 
@@ -85,45 +82,11 @@ def server(request, tmp_path_factory):
     stop_jupyter(proc)
 
 
-def _launch(p):
-    return p.chromium.launch(
-        executable_path=CHROMIUM,
-        headless=True,
-        args=[
-            "--no-sandbox",
-            "--use-gl=angle",
-            "--use-angle=swiftshader",
-            "--enable-unsafe-swiftshader",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-        ],
-    )
-
-
 def _shape_mask(shot):
     """Pixels that differ from the background (taken a few pixels in from the corners)."""
     corners = np.array([shot[5, 5], shot[5, -6], shot[-6, 5], shot[-6, -6]])
     background = np.median(corners, axis=0)
     return np.abs(shot - background).sum(axis=2) > 30
-
-
-def _image(png_bytes):
-    from PIL import Image
-
-    return np.asarray(Image.open(io.BytesIO(png_bytes)).convert("RGB"), dtype=np.float64)
-
-
-def _kernel_idle_js():
-    return """() => {
-        const app = window.jupyterapp;
-        if (!app) return false;
-        const w = app.shell.currentWidget;
-        const ctx = w && w.sessionContext;
-        const k = ctx && ctx.session && ctx.session.kernel;
-        return !!k && k.status === 'idle';
-    }"""
 
 
 def _serious(errors, baseline):
@@ -141,11 +104,11 @@ def _open_notebook(browser, url, errors=None, height=1400):
     if errors is not None:
         _record_errors(pg, errors)
     pg.goto(url)
-    pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
+    pg.wait_for_function(KERNEL_IDLE_JS, timeout=120_000)
     pg.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
     # the inspector's two canvases, then whatever the later cells draw
     pg.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 2", timeout=180_000)
-    pg.wait_for_function(_kernel_idle_js(), timeout=180_000)
+    pg.wait_for_function(KERNEL_IDLE_JS, timeout=180_000)
     pg.wait_for_timeout(3000)  # let WebGL draw
     return pg
 
@@ -159,7 +122,7 @@ def page(server):
     out.mkdir(parents=True, exist_ok=True)
     errors = []
     with sync_playwright() as p:
-        browser = _launch(p)
+        browser = launch_chromium(p)
         # Notebook 7.6 raises "Cannot read properties of undefined (reading
         # 'schema')" on every page, an empty notebook included; what the front end
         # reports on a widget-free notebook is its own and is subtracted below.
@@ -167,7 +130,7 @@ def page(server):
         pg = browser.new_page()
         _record_errors(pg, baseline)
         pg.goto(baseline_url)
-        pg.wait_for_function(_kernel_idle_js(), timeout=120_000)
+        pg.wait_for_function(KERNEL_IDLE_JS, timeout=120_000)
         pg.wait_for_timeout(2000)
         pg.close()
         errors.append(("baseline", set(baseline)))
@@ -188,7 +151,7 @@ def _shots(pg, out, tag):
         c = canvases.nth(i)
         c.scroll_into_view_if_needed()
         png = c.screenshot(path=str(out / f"{tag}-{'source' if i == 0 else 'target'}.png"))
-        shots.append(_image(png))
+        shots.append(png_array(png))
     return shots
 
 
@@ -303,6 +266,25 @@ def test_double_click_picks_a_vertex(page):
     text = pg.locator("body").inner_text()
     assert "local area ratio" in text
     pg.screenshot(path=str(out / "picked.png"), full_page=True)
+
+
+def test_marked_vertex_and_wireframe_are_drawn(page):
+    """After a pick, "mark vertex" draws a point on each shape (pythreejs Points), and
+    the wireframe check box draws the edges over both surfaces."""
+    _, pg, _, out, _ = page
+    if "vertex x =" not in pg.locator("body").inner_text():
+        test_double_click_picks_a_vertex(page)
+    before = _shots(pg, out, "before-mark")
+    marked = _click_and_wait(pg, pg.get_by_role("button", name="mark vertex").first, before, out, "marked")
+    changed = [np.abs(a - b).sum(axis=2) > 30 for a, b in zip(marked, before)]
+    # a point on each shape: a few pixels change, not the whole picture
+    assert all(0 < c.sum() and c.mean() < 0.05 for c in changed), [int(c.sum()) for c in changed]
+    wire = _click_and_wait(pg, pg.get_by_text("wireframe").first, marked, out, "wireframe")
+    for a, b in zip(wire, marked):
+        assert np.abs(a - b).mean() > 0.5, "the wireframe did not appear"
+    pg.get_by_text("wireframe").first.click()
+    pg.get_by_role("button", name="clear marks").first.click()
+    pg.wait_for_timeout(1500)
 
 
 def test_collection_inspector_switches_maps(server, page):

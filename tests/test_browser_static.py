@@ -4,19 +4,17 @@ a picture where each inspector is (the PNG in its display bundle), no widget err
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import time
 from pathlib import Path
 
 import pytest
 
-from helpers import start_jupyter, stop_jupyter
+from helpers import launch_chromium, require_chromium, start_jupyter, stop_jupyter
 
 pytestmark = pytest.mark.ui
 
 ROOT = Path(__file__).resolve().parent.parent
-CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 WIDGET = "application/vnd.jupyter.widget-view+json"
 
@@ -31,8 +29,7 @@ def _pictures(path):
 
 @pytest.fixture(scope="module", params=["lab", "notebook"])
 def server(request, tmp_path_factory):
-    if not Path(CHROMIUM).exists():
-        pytest.fail(f"{CHROMIUM} is missing: the browser tests need Debian's chromium (scripts/test.sh installs it)")
+    require_chromium()
     root = tmp_path_factory.mktemp(f"static-{request.param}")
     for path in NOTEBOOKS:
         shutil.copy(path, root / path.name)
@@ -46,7 +43,7 @@ def browser():
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=["--no-sandbox"])
+        b = launch_chromium(p)
         yield b
         b.close()
 

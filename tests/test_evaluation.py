@@ -177,9 +177,9 @@ def test_compare_inspector_one_scale(demo):
     d, _ = demo
     ins = mw.CompareInspector(d.source, d.target, {"demo": d.map, "identity": np.arange(d.source.n_vertices)}, k=15)
     for view in ("indicators", "score", "regions"):
-        ins.view.value = view
+        ins.view = view
         assert ins.status.value == ""
-    ins.view.value = "score"
+    ins.view = "score"
     values = ins.current_values()
     lo, hi = mw.viz.static.score_range(np.concatenate([v[0] for v in values]))
     expected = mw.viz.colors.to_rgb(values[1][0], lo, hi, mw.viz.colors.SCORE_CMAP)

@@ -115,7 +115,7 @@ def test_inspector_save_html_starts_at_its_view(tmp_path):
     pytest.importorskip("pythreejs")
     d = datasets.demo_pair(subdivisions=2)
     ins = mw.MapInspector(d.source, d.target, d.map, k=10, k_max=20)
-    ins.end.value = "shrink"
+    ins.end = "shrink"
     ins.cmap = "viridis"
     ins.save_html(tmp_path / "view.html")
     text = (tmp_path / "view.html").read_text()

@@ -39,8 +39,8 @@ class Sent:
 
 def test_colours_follow_the_indicator_under_one_scale(demo):
     d, ins = demo
-    ins.end.value = "stretch"
-    ins.index.value = 1
+    ins.end = "stretch"
+    ins.index = 1
     w_m, w_n = ins.current_values()
     np.testing.assert_array_equal(w_m, w_n[d.map])  # same value at corresponding points
     src = ins.source_view.colors.array
@@ -53,7 +53,7 @@ def test_colours_follow_the_indicator_under_one_scale(demo):
 def test_selection_change_sends_only_colour_buffers(demo, monkeypatch):
     d, ins = demo
     sent = Sent(monkeypatch)
-    ins.index.value = 2
+    ins.index = 2
     geometry_widgets = {
         id(a)
         for v in (ins.source_view, ins.target_view)
@@ -73,21 +73,21 @@ def test_selection_change_sends_only_colour_buffers(demo, monkeypatch):
 
 def test_stretch_shrink_and_scale(demo):
     d, ins = demo
-    ins.end.value = "shrink"
-    ins.index.value = 1
+    ins.end = "shrink"
+    ins.index = 1
     assert ins.selected_index == ins.analysis.k - 1
-    ins.k_slider.value = 10
-    assert ins.analysis.k == 10 and ins.index.max == 10
+    ins.k = 10
+    assert ins.analysis.k == 10 and ins.index_slider.max == 10 and ins.k_slider.value == 10
     np.testing.assert_allclose(ins.analysis.singular_values, ins._full.at_scale(10).singular_values)
-    ins.k_slider.value = 20
-    ins.end.value = "stretch"
+    ins.k = 20
+    ins.end = "stretch"
 
 
 def test_rapid_moves_end_in_the_last_state(demo):
     _, ins = demo
     for v in list(range(1, 20)) * 2 + [7]:
-        ins.index.value = v
-    assert ins.index.value == 7
+        ins.index_slider.value = v  # as the front end would
+    assert ins.index == 7
     w_m, w_n = ins.current_values()
     expected = ins.analysis.target_functions[:, 6]
     np.testing.assert_allclose(w_n, expected)
@@ -101,19 +101,19 @@ def test_callback_error_is_shown_and_widget_stays_usable(demo, monkeypatch):
 
     monkeypatch.setattr(ins.analysis, "_indicators", boom, raising=False)
     monkeypatch.setattr(type(ins), "current_values", lambda self: boom())
-    ins.index.value = 3
+    ins.index = 3
     assert "planted failure" in ins.status.value
     monkeypatch.undo()
-    ins.index.value = 4
+    ins.index = 4
     assert ins.status.value == ""
 
 
 def test_global_view_and_picking(demo):
     d, ins = demo
-    ins.global_view.value = True
+    ins.global_view = True
     src = ins.source_view.colors.array
     np.testing.assert_allclose(src, ins.target_view.colors.array[d.map])
-    ins.global_view.value = False
+    ins.global_view = False
     view = ins.source_view
     face = 7
     corner = int(d.source.faces[face, 1])
@@ -148,7 +148,7 @@ def test_from_files_and_from_analysis(tmp_path):
     np.testing.assert_array_equal(ins.analysis.map, d.map)
     a = mw.analyze_map(d.source, d.target, d.map, k=12)
     ins2 = mw.MapInspector(a)
-    assert ins2.analysis.k == 12 and ins2.k_slider.max == 12
+    assert ins2.analysis.k == 12 and ins2.k_slider.max == 12 and ins2.max_k == 12
     with pytest.raises(TypeError, match="needs the target shape and the map"):
         mw.MapInspector(d.source)
 
@@ -157,25 +157,26 @@ def test_measure_change_resolves_bases(demo):
     d, ins = demo
     before = ins.analysis.singular_values.copy()
     ins.measure_menu.value = "hks"
-    assert ins.status.value == ""
+    assert ins.status.value == "" and ins.measure == "hks"
     assert ins._full.measure == ("hks", "hks")
     assert not np.allclose(ins.analysis.singular_values, before)
-    ins.measure_menu.value = "area"
+    ins.measure = "area"
     np.testing.assert_allclose(ins.analysis.singular_values, before, atol=1e-10)
 
 
 def test_cameras_are_linked_and_can_be_unlinked(demo):
     _, ins = demo
     a, b = ins.source_view.camera, ins.target_view.camera
-    assert ins.link_cameras.value
+    assert ins.linked and ins.link_box.value
     a.position = (0.0, 0.5, 3.0)  # as the front end reports after a rotation
     assert tuple(b.position) == (0.0, 0.5, 3.0)
     b.quaternion = (0.0, 0.1, 0.0, 0.995)
     assert tuple(a.quaternion) == (0.0, 0.1, 0.0, 0.995)
-    ins.link_cameras.value = False
+    ins.link_box.value = False
+    assert not ins.linked
     a.position = (1.0, 0.0, 3.0)
     assert tuple(b.position) == (0.0, 0.5, 3.0)
-    ins.link_cameras.value = True  # relinking starts from the source's pose
+    ins.linked = True  # relinking starts from the source's pose
     assert tuple(b.position) == (1.0, 0.0, 3.0)
 
 
@@ -192,7 +193,11 @@ def test_collection_inspector_shows_the_most_distorting_map():
     assert ins.source_box.children == (view.renderer,)
     np.testing.assert_array_equal(view.colors.array, ins.target_view.colors.array[bad])
     ins.map_menu.value = 2
-    assert ins.selected_map == 2 and ins.source_box.children == (ins.source_view(2).renderer,)
+    assert ins.map_index == 2 and ins.selected_map == 2
+    assert ins.source_box.children == (ins.source_view(2).renderer,)
+    assert ins.colorbar.image.layout.visibility == "visible" and "one scale" in ins.colorbar.label.value
+    ins.map_index = None
+    assert ins.map_menu.value == -1 and ins.selected_map == 1
     assert ins.status.value == "" and "\n" not in repr(ins)
     assert len(ins.bars.value) > 1000
 
@@ -200,7 +205,7 @@ def test_collection_inspector_shows_the_most_distorting_map():
 def test_camera_looks_at_the_shape():
     from scipy.spatial.transform import Rotation
 
-    from mapwidget.viz.scene import camera_position, look_at_quaternion
+    from mapwidget.viz.camera import camera_position, look_at_quaternion
 
     pos = np.array(camera_position())
     q = look_at_quaternion(pos)
@@ -214,8 +219,8 @@ def test_diagnosis_views(demo):
     d, _ = demo
     truth = np.arange(d.source.n_vertices)
     ins = mw.MapInspector(d.source, d.target, d.map, k=20, k_max=40, t_true=truth)
-    assert list(ins.view.options) == ["indicators", "regions", "score", "error"]
-    ins.view.value = "regions"
+    assert list(ins.view_buttons.options) == ["indicators", "regions", "score", "error"] == list(ins.views)
+    ins.view = "regions"
     assert ins.status.value == ""
     diag = ins.diagnosis
     assert diag is not None and len(diag.regions) >= 1
@@ -225,22 +230,23 @@ def test_diagnosis_views(demo):
     expected = (mw.viz.colors.REGION_PALETTE[0] * 255).round()
     assert np.abs(colours[first].astype(float) - expected).max() <= 1
     assert "region 1:" in ins.readout.value and "triangles reversed" in ins.readout.value
-    ins.view.value = "score"
-    assert ins.colorbar.layout.visibility == "visible" and "score" in ins.colorbar_label.value
-    ins.view.value = "error"
-    assert "true geodesic error" in ins.colorbar_label.value
-    ins.view.value = "indicators"
-    assert "w<sub>" in ins.colorbar_label.value
+    ins.view_buttons.value = "score"
+    assert ins.view == "score"
+    assert ins.colorbar.image.layout.visibility == "visible" and "score" in ins.colorbar.label.value
+    ins.view = "error"
+    assert "true geodesic error" in ins.colorbar.label.value
+    ins.view = "indicators"
+    assert "w<sub>" in ins.colorbar.label.value
 
 
 def test_operator_menu_switches_to_the_conformal_analysis(demo):
     d, _ = demo
     ins = mw.MapInspector(d.source, d.target, d.map, k=20, k_max=40)
     ins.operator_menu.value = "conformal"
-    assert ins.status.value == ""
+    assert ins.status.value == "" and ins.operator == "conformal"
     assert ins.analysis.operator == "conformal" and ins.analysis.k == 20
-    assert ins.k_slider.max == ins._full.max_k
-    ins.operator_menu.value = "area"
+    assert ins.k_slider.max == ins.max_k
+    ins.operator = "area"
     assert ins.analysis.operator == "area"
 
 
@@ -262,12 +268,15 @@ def test_menus_follow_the_analysis_and_the_state(demo):
     assert ins.cmap == "viridis"  # never stale
     ins.cmap = "magma"
     assert ins.cmap_menu.value == "magma"
+    ins.cmap = "cividis"  # any matplotlib colour map; the menu gains it
+    assert ins.cmap_menu.value == "cividis" and ins.status.value == ""
     custom = mw.analyze_map(d.source, d.target, d.map, k=15, measure=np.ones(d.source.n_vertices))
     ins = mw.MapInspector(custom)
     assert ins.measure_menu.value == "custom"
     ins.measure_menu.value = "area"
     ins.measure_menu.value = "custom"
     assert "pass the array" in ins.status.value
+    assert ins.measure == "area" and ins.measure_menu.value == "area"  # the last good state
 
 
 def test_display_bundle_carries_a_picture(demo):
@@ -284,5 +293,235 @@ def test_display_bundle_carries_a_picture(demo):
     assert coll._repr_mimebundle_()["image/png"][:4] == b"\x89PNG"
     comp = mw.CompareInspector(d.source, d.target, {"a": d.map, "b": np.arange(d.source.n_vertices)}, k=10)
     for view in comp.VIEWS:
-        comp.view.value = view
+        comp.view = view
         assert comp._repr_mimebundle_()["image/png"][:4] == b"\x89PNG"
+
+
+# -- state is traits -------------------------------------------------------------------
+
+
+def test_setting_a_trait_from_python_redraws_and_moves_its_control(demo):
+    d, ins = demo
+    ins.index = 1
+    before = ins.source_view.colors.array.copy()
+    ins.index = 4
+    assert ins.index_slider.value == 4 and ins.selected_index == 3
+    assert not np.array_equal(ins.source_view.colors.array, before)
+    np.testing.assert_allclose(ins.current_values()[1], ins.analysis.target_functions[:, 3])
+    ins.end = "shrink"
+    assert ins.end_buttons.value == "shrink" and ins.selected_index == ins.analysis.k - 4
+    ins.end = "stretch"
+    ins.selected_vertex = 5
+    assert "vertex x = 5" in ins.readout.value and ins.target_view.marker.visible
+    ins.selected_vertex = None
+    assert not ins.source_view.marker.visible
+
+
+def test_observe_and_link_work(demo):
+    import traitlets
+
+    _, ins = demo
+    seen = []
+    ins.observe(lambda change: seen.append(change["new"]), names="index")
+    ins.index_slider.value = 6  # a control change is a trait change
+    assert seen[-1] == 6 == ins.index
+    slider = ipywidgets.IntSlider(min=1, max=20)
+    link = traitlets.link((slider, "value"), (ins, "index"))
+    slider.value = 9
+    assert ins.index == 9 and ins.index_slider.value == 9
+    ins.index = 2
+    assert slider.value == 2
+    link.unlink()
+
+
+@pytest.mark.parametrize(
+    "name, value, words",
+    [
+        ("index", 99, "index must be in 1..20"),
+        ("index", 0, "index must be in 1..20"),
+        ("k", 1, "k must be in 2..40"),
+        ("end", "middle", "'stretch', 'shrink'"),
+        ("measure", "volume", "'area', 'barycentric', 'hks'"),
+        ("operator", "cotan", "'area', 'conformal'"),
+        ("cmap", "no-such-map", "matplotlib colour map name"),
+        ("color_range", (1.0, 0.0), "low < high"),
+        ("view", "error", "'indicators', 'regions', 'score'"),
+        ("selected_vertex", 10**6, "source vertex in 0.."),
+        ("landmarks", [-1], "landmarks must be source vertices"),
+    ],
+)
+def test_a_bad_trait_value_is_one_line_and_changes_nothing(demo, name, value, words):
+    import traitlets
+
+    d, ins = demo
+    ins.k = 20
+    before = getattr(ins, name)
+    colours = ins.source_view.colors.array.copy()
+    with pytest.raises(traitlets.TraitError) as info:
+        setattr(ins, name, value)
+    message = str(info.value)
+    assert words in message and "\n" not in message
+    assert getattr(ins, name) == before
+    np.testing.assert_array_equal(ins.source_view.colors.array, colours)
+
+
+def test_a_bad_value_from_a_control_is_shown_and_the_control_goes_back(demo):
+    _, ins = demo
+    ins.k = 20
+    ins.index = 3
+    ins.k_slider.max = 200  # as a stale front end could send
+    ins.k_slider.value = 150
+    assert "k must be in 2..40" in ins.status.value
+    assert ins.k == 20 and ins.k_slider.value == 20
+    ins.k_slider.max = ins.max_k
+    ins.index = 4
+    assert ins.status.value == ""
+
+
+def test_a_scale_change_clamps_the_index_and_draws_once(demo, monkeypatch):
+    _, ins = demo
+    ins.k = 20
+    ins.index = 18
+    draws = []
+    original = type(ins)._draw_colours
+    monkeypatch.setattr(type(ins), "_draw_colours", lambda self: (draws.append(1), original(self)))
+    ins.k = 10
+    assert ins.index == 10 and ins.index_slider.value == 10 and ins.index_slider.max == 10
+    assert draws == [1]
+    ins.k = 20
+
+
+def test_observers_update_only_what_changed(demo, monkeypatch):
+    d, ins = demo
+    ins.index = 2
+    sent = Sent(monkeypatch)
+    ins.selected_vertex = 11  # a pick moves markers and the readout, no colours
+    assert not (sent.widgets() & {id(ins.source_view.colors), id(ins.target_view.colors)})
+    plot = ins.sv_image.value
+    ins.cmap = "viridis"  # a colour map recolours but does not redraw the singular-value plot
+    assert ins.sv_image.value is plot
+    assert ins.source_view.colors in [w for w, _, _ in sent.messages]
+    ins.cmap = "RdBu_r"
+    ins.selected_vertex = None
+
+
+def test_color_range_fixes_the_shared_scale(demo):
+    d, ins = demo
+    ins.index = 1
+    ins.color_range = (-0.5, 0.5)
+    w_m, w_n = ins.current_values()
+    expected = mw.viz.colors.to_rgb(w_n, -0.5, 0.5, ins.cmap)
+    assert np.abs(ins.target_view.colors.array / 255.0 - expected).max() < 0.01
+    assert "fixed range" in ins.colorbar.label.value and "-0.5" in ins.colorbar.low.value
+    ins.color_range = None
+    lo, hi = mw.viz.colors.shared_range(w_m, w_n)
+    assert f"{hi:.3g}" in ins.colorbar.high.value and "fixed" not in ins.colorbar.label.value
+
+
+def test_landmarks_wireframe_and_lines(demo):
+    d, ins = demo
+    ins.landmarks = [3, 40]
+    assert ins.source_view.points.visible and ins.target_view.points.visible
+    pos = ins.target_view.points.geometry.attributes["position"].array
+    np.testing.assert_allclose(pos, ins.target_view.positions[d.map[[3, 40]]])
+    src_col = ins.source_view.points.geometry.attributes["color"].array
+    np.testing.assert_array_equal(src_col, ins.target_view.points.geometry.attributes["color"].array)
+    assert len({tuple(c) for c in src_col}) == 2  # one colour per pair
+    ins.selected_vertex = 7
+    ins.add_landmark_button.click()
+    assert ins.landmarks == [3, 40, 7]
+    ins.clear_landmarks_button.click()
+    assert ins.landmarks == [] and not ins.source_view.points.visible
+    ins.wireframe_box.value = True
+    assert ins.wireframe and ins.source_view.wireframe.visible and ins.target_view.wireframe.visible
+    ins.wireframe = False
+    assert not ins.target_view.wireframe.visible
+    ins.selected_vertex = None
+
+
+def test_the_picture_shows_the_marked_points_and_lines(demo):
+    import io
+
+    from PIL import Image
+
+    d, ins = demo
+    ins.landmarks = []
+    ins.lines = False
+    plain = np.asarray(Image.open(io.BytesIO(ins.snapshot_png())).convert("RGB"), dtype=float)
+    ins.landmarks = [3, 40, 200]
+    ins.lines = True
+    marked = np.asarray(Image.open(io.BytesIO(ins.snapshot_png())).convert("RGB"), dtype=float)
+    assert plain.shape == marked.shape
+    assert (np.abs(plain - marked).sum(2) > 60).mean() > 0.001
+    ins.landmarks = []
+    ins.lines = False
+
+
+def test_collection_and_compare_state_is_traits(demo):
+    import traitlets
+
+    d, _ = demo
+    coll = mw.CollectionInspector([d.source, d.target], d.target, [d.map, np.arange(d.target.n_vertices)], k=10)
+    coll.function = 3
+    assert coll.function_slider.value == 3 and "w<sub>3</sub>" in coll.readout.value
+    with pytest.raises(traitlets.TraitError, match="function must be in 1..10"):
+        coll.function = 11
+    with pytest.raises(traitlets.TraitError, match="map_index must be None"):
+        coll.map_index = 5
+    coll.color_range = (-2.0, 2.0)
+    assert "fixed range" in coll.colorbar.label.value
+    comp = mw.CompareInspector(d.source, d.target, {"a": d.map, "b": np.arange(d.source.n_vertices)}, k=10)
+    comp.view_buttons.value = "score"
+    assert comp.view == "score"
+    comp.index = 4
+    assert comp.index_slider.value == 4
+    with pytest.raises(traitlets.TraitError, match="'indicators', 'score', 'regions'"):
+        comp.view = "error"
+    assert comp.view == "score"
+
+
+def test_names_are_text_in_the_widget_and_the_picture(demo):
+    import matplotlib.pyplot as plt
+
+    from mapwidget.shape import Shape
+
+    d, _ = demo
+    payload = "<img src=x onerror=alert(1)> costs $5 and $x$"
+    source = Shape(d.source.vertices, d.source.faces, name=payload)
+    ins = mw.MapInspector(source, d.target, d.map, k=10, k_max=20)
+    titles = ins.children[0].children[0].value
+    assert "&lt;img src=x onerror=alert(1)&gt;" in titles and "<img" not in titles
+    fig = ins._snapshot_figure()
+    try:
+        shown = [ax.title.get_text() for ax in fig.axes]
+        # matplotlib draws text, never markup; "$" is escaped so that it is not mathtext
+        assert any(t.startswith("source M (<img src=x onerror=alert(1)> costs \\$5 and \\$x\\$)") for t in shown)
+        fig.canvas.draw()  # renders without a mathtext error
+    finally:
+        plt.close(fig)
+
+
+def test_the_readme_traits_example_runs_as_documented():
+    import re
+    from pathlib import Path
+
+    import traitlets
+
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    block = next(b for b in re.findall(r"```python\n(.*?)```", readme, re.S) if "ins.k = 10" in b)
+    demo = datasets.demo_pair(subdivisions=2)
+    env = {"mw": mw, "demo": demo}
+    seen = []
+    env["print"] = seen.append
+    for line in block.splitlines():
+        code, _, comment = line.partition("#")
+        if comment.strip().startswith("TraitError:"):
+            with pytest.raises(traitlets.TraitError) as info:
+                exec(code, env)
+            assert str(info.value) == comment.strip()[len("TraitError:") :].strip()
+        elif code.strip():
+            exec(code, env)
+    ins = env["ins"]
+    assert (ins.k, ins.end, ins.index, ins.selected_vertex, ins.landmarks) == (10, "shrink", 1, 3, [3, 40])
+    assert ins.color_range == (-2.0, 2.0) and ins.k_slider.value == 10
+    assert seen == []  # the refused value changed nothing, so the observer saw nothing

@@ -147,3 +147,19 @@ def test_limited_blas_limits_and_restores():
         assert blas_threads() == {2}
         with solvers.limited_blas(None):
             assert blas_threads() == {2}
+
+
+def _bars_on(_):
+    from mapwidget.progress import progress_enabled
+
+    return progress_enabled(True)
+
+
+def test_parallel_workers_draw_no_progress_bars():
+    # a worker's bar reaches a notebook as raw stderr text; the caller's bar counts instead
+    assert solvers.parallel_calls(_bars_on, [(0,), (1,)], n_jobs=1) == [True, True]
+    assert solvers.parallel_calls(_bars_on, [(0,), (1,)], n_jobs=2) == [False, False]
+    counted = []
+    solvers.parallel_calls(_bars_on, [(0,), (1,), (2,)], n_jobs=2, on_result=lambda: counted.append(1))
+    assert len(counted) == 3
+    assert _bars_on(0)  # the caller's own bars are untouched

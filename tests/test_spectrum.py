@@ -170,3 +170,28 @@ def test_progress_bar_ends_full(monkeypatch):
     basis = mw.laplace_basis(shape, 150, cache=False)
     assert basis.solver == "slicing"
     assert [(b.n, b.total) for b in bars] == [(152, 152)]
+
+
+def test_a_notebook_progress_bar_shows_a_name_with_markup_as_text(monkeypatch):
+    import ipywidgets
+    import tqdm.auto
+    import tqdm.notebook
+
+    from mapwidget.progress import progress_bar
+
+    shown = []
+
+    class RecordedHTML(ipywidgets.HTML):
+        # every value the bar's label widget takes reaches the front end
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            shown.append(self.value)
+            self.observe(lambda change: shown.append(change["new"]), names="value")
+
+    monkeypatch.setattr(tqdm.notebook, "HTML", RecordedHTML)
+    monkeypatch.setattr(tqdm.auto, "tqdm", tqdm.notebook.tqdm)
+    bar = progress_bar(2, "eigenbasis of <img src=x onerror=alert(1)>", progress=True)
+    bar.update(1)
+    bar.close()
+    assert any("&lt;img" in v for v in shown)
+    assert not [v for v in shown if "<img" in v]

@@ -15,6 +15,7 @@ __all__ = [
     "DEFAULT_CMAP",
     "SCORE_CMAP",
     "REGION_PALETTE",
+    "POINT_PALETTE",
 ]
 
 DEFAULT_CMAP = "RdBu_r"
@@ -33,6 +34,22 @@ REGION_PALETTE = np.array(
         [0.890, 0.467, 0.761],
         [0.737, 0.741, 0.133],
         [0.090, 0.745, 0.812],
+    ],
+    dtype=np.float32,
+)
+#: Colours of marked points (landmarks, picked vertices), the same on both shapes
+#: so that a point and its image read as one pair (matplotlib's "Set1"; distinct
+#: from the region colours they are drawn over).
+POINT_PALETTE = np.array(
+    [
+        [0.894, 0.102, 0.110],
+        [0.216, 0.494, 0.722],
+        [0.302, 0.686, 0.290],
+        [0.596, 0.306, 0.639],
+        [1.000, 0.498, 0.000],
+        [1.000, 1.000, 0.200],
+        [0.651, 0.337, 0.157],
+        [0.969, 0.506, 0.749],
     ],
     dtype=np.float32,
 )

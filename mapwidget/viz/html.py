@@ -24,9 +24,9 @@ import numpy as np
 
 from ..analysis import MapAnalysis
 from ..geometry import vertex_normals
+from .camera import checked_up, unit_frame, up_axis
 from .colors import DEFAULT_CMAP, shared_range, xyz_colors
 from .deps import require
-from .scene import unit_frame
 from .static import indicator_panels
 
 __all__ = ["save_html", "DEFAULT_FUNCTIONS"]
@@ -48,8 +48,8 @@ def _three_js():
     return code
 
 
-def _shape_data(shape):
-    positions = unit_frame(shape.vertices)
+def _shape_data(shape, up):
+    positions = unit_frame(shape.vertices, up)
     return {
         "name": shape.name or "",
         "n": int(shape.n_vertices),
@@ -60,11 +60,17 @@ def _shape_data(shape):
 
 
 def page(
-    analysis: MapAnalysis, *, n_functions: int = DEFAULT_FUNCTIONS, cmap: str = DEFAULT_CMAP, index: int = 0
+    analysis: MapAnalysis,
+    *,
+    n_functions: int = DEFAULT_FUNCTIONS,
+    cmap: str = DEFAULT_CMAP,
+    index: int = 0,
+    up: str | None = None,
 ) -> str:
     """The HTML text of :func:`save_html`."""
     if analysis.source is None or analysis.target is None or analysis.map is None:
         raise ValueError("save_html needs both shapes and the point map (an analysis from analyze_map)")
+    up = up_axis(analysis.source, analysis.target) if up is None else checked_up(up)
     colormaps = require("matplotlib", "save_html").colormaps
     r = min(int(n_functions), analysis.k)
     positions = list(dict.fromkeys([*range(r), *range(analysis.k - 1, analysis.k - 1 - r, -1)]))
@@ -92,8 +98,8 @@ def page(
         "k": analysis.k,
         "operator": analysis.operator,
         "singular_values": [float(x) for x in analysis.singular_values],
-        "source": _shape_data(analysis.source),
-        "target": _shape_data(analysis.target),
+        "source": _shape_data(analysis.source, up),
+        "target": _shape_data(analysis.target, up),
         "functions": functions,
         "selected": positions.index(index % analysis.k) if index % analysis.k in positions else 0,
         "xyz": {"source": _b64(np.rint(src_rgb * 255), "u1"), "target": _b64(np.rint(tgt_rgb * 255), "u1")},
@@ -113,6 +119,7 @@ def save_html(
     n_functions: int = DEFAULT_FUNCTIONS,
     cmap: str = DEFAULT_CMAP,
     index: int = 0,
+    up: str | None = None,
 ) -> None:
     """Write one self-contained, offline HTML file of an analysis.
 
@@ -127,11 +134,14 @@ def save_html(
         A matplotlib colour map, sampled into the page.
     index : int
         The indicator shown first (0 = top stretch, -1 = top shrink).
+    up : str, optional
+        The shapes' up axis (:data:`mapwidget.viz.camera.UP_AXES`); default
+        detected (:func:`mapwidget.viz.camera.up_axis`).
     """
     folder = os.path.dirname(os.path.abspath(os.fspath(path)))
     if not os.path.isdir(folder):
         raise ValueError(f"cannot write {path}: the folder {folder} does not exist")
-    text = page(analysis, n_functions=n_functions, cmap=cmap, index=index)
+    text = page(analysis, n_functions=n_functions, cmap=cmap, index=index, up=up)
     tmp = f"{os.fspath(path)}.partial"
     with open(tmp, "w", encoding="utf-8") as fh:
         fh.write(text)

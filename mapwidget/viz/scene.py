@@ -1,7 +1,8 @@
 """pythreejs views of one shape: geometry sent once, colours updated in place.
 
-Each shape is drawn in its own unit frame (centred, scaled to radius 1), so two
-cameras with the same pose frame their own shape; that is what lets the
+Each shape is drawn in its own upright unit frame (:mod:`mapwidget.viz.camera`:
+up axis along +y, centred, scaled to radius 1), so two cameras with the same
+pose frame their own shape; that is what lets the
 inspector link two views by copying one camera's pose to the other (through
 Python, when an interaction ends). Normals are computed here (pythreejs'
 ``computeVertexNormals`` call fails in JupyterLab), and every array is sent as
@@ -11,45 +12,14 @@ float32/uint32/uint8 so that pythreejs neither casts nor warns.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..geometry import vertex_normals
+from .camera import FOV, camera_position, look_at_quaternion, unit_frame
 
-__all__ = ["ShapeView", "unit_frame", "look_at_quaternion", "camera_position", "VIEW"]
+__all__ = ["ShapeView"]
 
-#: Default viewing direction in the unit frame: front, a little right and above,
-#: y up (the convention of most mesh files and of the demo data).
-VIEW = (0.35, 0.28, 0.89)
-FOV = 36.0
-
-
-def camera_position(direction=VIEW, fov=FOV, margin=1.08):
-    """A camera position that frames the unit sphere (the shape's bounding radius)."""
-    d = np.asarray(direction, dtype=np.float64)
-    return (d / np.linalg.norm(d) * margin / np.sin(np.radians(fov) / 2)).tolist()
-
-
-def look_at_quaternion(position, up=(0.0, 1.0, 0.0)):
-    """three.js quaternion (x, y, z, w) of a camera at ``position`` looking at the origin.
-
-    A three.js camera looks down its local -z axis; without this it would face
-    -z until the orbit controls first move it, and show the shape off-centre.
-    """
-    z = np.asarray(position, dtype=np.float64)
-    z = z / np.linalg.norm(z)
-    x = np.cross(up, z)
-    x = x / np.linalg.norm(x)
-    y = np.cross(z, x)
-    qx, qy, qz, qw = Rotation.from_matrix(np.column_stack([x, y, z])).as_quat()
-    return (float(qx), float(qy), float(qz), float(qw))
-
-
-def unit_frame(vertices):
-    """Vertices moved to their bounding-box centre and scaled to radius 1, float32."""
-    v = np.asarray(vertices, dtype=np.float64)
-    centre = 0.5 * (v.min(0) + v.max(0))
-    radius = np.linalg.norm(v - centre, axis=1).max() or 1.0
-    return ((v - centre) / radius).astype(np.float32)
+#: Size of a landmark point on screen, in pixels.
+POINT_SIZE = 9.0
 
 
 class ShapeView:
@@ -62,21 +32,27 @@ class ShapeView:
         Canvas size in pixels; the camera's aspect ratio is set to match.
     pickable : bool
         Add a double-click picker on the mesh.
+    up : str
+        The shape's up axis (:data:`mapwidget.viz.camera.UP_AXES`).
 
     Attributes
     ----------
     renderer : pythreejs.Renderer
     camera : pythreejs.PerspectiveCamera
     colors : pythreejs.BufferAttribute
-        The only attribute that changes after construction.
+        The only mesh attribute that changes after construction.
+    wireframe : pythreejs.Mesh
+        The mesh's edges over the surface (shares its geometry), hidden by default.
+    points : pythreejs.Points
+        Landmark points with their own colours, hidden while there are none.
     picker : pythreejs.Picker or None
     """
 
-    def __init__(self, shape, width=400, height=360, pickable=False, background="#e9ebef"):
+    def __init__(self, shape, width=400, height=360, pickable=False, background="#e9ebef", up="+y"):
         import pythreejs as p3
 
         self.shape = shape
-        self.positions = unit_frame(shape.vertices)
+        self.positions = unit_frame(shape.vertices, up)
         n = shape.n_vertices
         # colours travel as normalised uint8 (3 bytes per vertex), the only
         # buffer a selection change sends
@@ -100,6 +76,17 @@ class ShapeView:
             material=p3.MeshLambertMaterial(color="#111111"),
             visible=False,
         )
+        self.wireframe = p3.Mesh(
+            geometry=geometry,
+            material=p3.MeshBasicMaterial(color="#202020", wireframe=True, transparent=True, opacity=0.35),
+            visible=False,
+        )
+        # one placeholder point: three.js is not given an empty buffer
+        self.points = p3.Points(
+            geometry=self._point_geometry(self.positions[:1], np.zeros((1, 3))),
+            material=p3.PointsMaterial(size=POINT_SIZE, sizeAttenuation=False, vertexColors="VertexColors"),
+            visible=False,
+        )
         # Hemisphere light from above plus a little ambient: the surface shades
         # by how it faces up. Shadow-casting lights (directional, point, spot)
         # are avoided: creating one makes pythreejs 2.4.2 log "Error setting
@@ -118,7 +105,9 @@ class ShapeView:
             near=0.05,
             far=50,
         )
-        self.scene = p3.Scene(children=[self.mesh, self.marker, *lights], background=background)
+        self.scene = p3.Scene(
+            children=[self.mesh, self.wireframe, self.points, self.marker, *lights], background=background
+        )
         self.orbit = p3.OrbitControls(controlling=self.camera)
         controls = [self.orbit]
         self.picker = None
@@ -146,6 +135,29 @@ class ShapeView:
         if rgb.shape != (self.shape.n_vertices, 3):
             raise ValueError(f"colours must have shape ({self.shape.n_vertices}, 3), got {rgb.shape}")
         self.colors.array = np.ascontiguousarray(np.rint(np.clip(rgb, 0.0, 1.0) * 255.0), dtype=np.uint8)
+
+    @staticmethod
+    def _point_geometry(positions, rgb):
+        import pythreejs as p3
+
+        return p3.BufferGeometry(
+            attributes={
+                "position": p3.BufferAttribute(array=np.asarray(positions, dtype=np.float32), normalized=False),
+                "color": p3.BufferAttribute(
+                    array=np.ascontiguousarray(np.rint(np.clip(rgb, 0.0, 1.0) * 255.0), dtype=np.uint8),
+                    normalized=True,
+                ),
+            }
+        )
+
+    def set_points(self, vertices, rgb):
+        """Show points at ``vertices`` (int array) in colours ``rgb`` ((n, 3) in [0, 1]); none hides them."""
+        vertices = np.asarray(vertices, dtype=np.int64).ravel()
+        if vertices.size == 0:
+            self.points.visible = False
+            return
+        self.points.geometry = self._point_geometry(self.positions[vertices], np.asarray(rgb).reshape(-1, 3))
+        self.points.visible = True
 
     def mark(self, vertex):
         """Show the marker at a vertex (None hides it)."""

@@ -1,6 +1,10 @@
-"""Static matplotlib figures: both shapes under one camera and colour scale.
+"""Static matplotlib figures: shapes under one colour scale, each framed by its own camera.
 
-No browser is needed, so these serve paper figures, READMEs and CI.
+No browser is needed, so these serve paper figures, READMEs and CI. Every
+shape stands upright (its up axis from :func:`mapwidget.viz.camera.up_axis`,
+or ``up=``) and, unless ``azim=`` is given, turns so that the strongest values
+it shows face the viewer: one camera for two shapes hid a hot spot on one of
+them.
 """
 
 from __future__ import annotations
@@ -14,10 +18,20 @@ from numpy.typing import ArrayLike
 
 from ..analysis import MapAnalysis
 from ..diagnosis import REGION_LEVEL, MapDiagnosis
-from ..geometry import face_normals
+from ..geometry import face_normals, vertex_normals
 from ..metrics import ErrorCurve, detection_auc, geodesic_error
 from ..shape import Shape
-from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, checked_range, region_rgb, shared_range, to_rgb
+from .camera import checked_up, up_axis, upright
+from .colors import (
+    DEFAULT_CMAP,
+    POINT_PALETTE,
+    REGION_PALETTE,
+    SCORE_CMAP,
+    checked_range,
+    region_rgb,
+    shared_range,
+    to_rgb,
+)
 from .deps import require
 
 if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
@@ -31,6 +45,8 @@ __all__ = [
     "plot_error_curves",
     "plot_singular_values",
     "draw_shape",
+    "join_points",
+    "facing_azimuth",
     "plot_diagnosis",
 ]
 
@@ -43,21 +59,99 @@ def _light(v, f):
     return 0.35 + 0.65 * np.abs(n @ light)
 
 
-def _plot_coordinates(points):
-    # matplotlib's 3D axes are z-up; meshes are usually y-up: plot (x, -z, y)
-    return np.asarray(points)[:, [0, 2, 1]] * np.array([1.0, -1.0, 1.0])
+def _plot_coordinates(points, up="+y"):
+    # upright frame (up along +y), then matplotlib's z-up axes: plot (x, -z, y)
+    return upright(points, up)[:, [0, 2, 1]] * np.array([1.0, -1.0, 1.0])
 
 
-def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-65, zoom=1.45, colors=None):
+#: Fraction of its panel a shape may fill (what is left keeps titles and bars clear).
+FILL = 0.9
+
+#: Azimuth of a figure's camera when no values pick one (degrees, matplotlib's convention).
+DEFAULT_AZIM = -65.0
+
+
+def facing_azimuth(points, values, faces=None, elev=20.0, default=DEFAULT_AZIM):
+    """Azimuth (degrees) from which the strongest ``values`` are best seen.
+
+    ``points`` are plot coordinates (z up). The strongest values are the top
+    10 % of the absolute values (signed functions) or of values above their minimum. Each
+    of 24 azimuths is scored by how much of them faces the camera (value times
+    the cosine between the vertex normal and the view direction); a slight
+    preference for ``default`` keeps the usual front view when no side wins
+    (a hot spot on top of a head).
+    """
+    if values is None or faces is None:
+        return default
+    x = np.asarray(values, dtype=np.float64)
+    x = np.abs(x) if x.min() < 0 < x.max() else x - x.min()
+    if not np.isfinite(x).all() or x.max() <= 0:
+        return default
+    top = x >= np.percentile(x, 90)
+    normals = vertex_normals(points, faces)[top]
+    azims = default + np.arange(0.0, 360.0, 15.0)
+    e, a = np.radians(elev), np.radians(azims)
+    view = np.column_stack([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.full(a.size, np.sin(e))])
+    seen = (x[top, None] * np.clip(normals @ view.T, 0.0, None)).sum(0)
+    seen = seen * (1.0 + 0.15 * np.cos(a - np.radians(default)))
+    return float(azims[int(np.argmax(seen))] % 360.0)
+
+
+def _shape_azimuths(panels, values, up, elev):
+    """One camera per shape of a grid: the same shape is seen from the same side in
+    every panel, the side where its panels' strongest values (each scaled to 1) lie."""
+    strength, shapes = {}, {}
+    for (shape, _, _), v in zip(panels, values):
+        x = np.abs(v) if v.min() < 0 < v.max() else v - v.min()
+        x = x / (x.max() or 1.0)
+        strength[id(shape)] = strength.get(id(shape), 0.0) + x
+        shapes[id(shape)] = shape
+    return {
+        key: facing_azimuth(_plot_coordinates(shape.vertices, up), strength[key], shape.faces, elev)
+        for key, shape in shapes.items()
+    }
+
+
+def _figure_up(up, *shapes):
+    """The up axis of a figure: ``up`` checked, or detected from its shapes together."""
+    return up_axis(*dict.fromkeys(shapes)) if up is None else checked_up(up)
+
+
+def draw_shape(
+    ax,
+    shape,
+    values,
+    vmin,
+    vmax,
+    cmap=DEFAULT_CMAP,
+    elev=20,
+    azim=None,
+    zoom=1.45,
+    colors=None,
+    *,
+    up="+y",
+    points=None,
+    point_colors=None,
+):
     """Draw a shape on a 3D axes, coloured by per-vertex ``values``.
 
-    ``zoom`` enlarges the shape within its panel (matplotlib leaves a wide margin).
+    ``zoom`` enlarges the shape within its panel (matplotlib leaves a wide
+    margin), at most until it fills :data:`FILL` of the panel from this side.
     ``colors``, an ``(n_vertices, 3)`` RGB array, replaces the colour map (for
-    categories such as regions); ``values`` is then ignored.
+    categories such as regions); ``values`` is then ignored. ``azim`` None
+    turns the strongest values towards the viewer (:func:`facing_azimuth`).
+    ``points`` (vertex indices) are marked in ``point_colors`` (default
+    :data:`mapwidget.viz.colors.POINT_PALETTE`).
+
+    Returns
+    -------
+    (n_points, 2) ndarray
+        The points' positions in the axes' data coordinates (to join them by lines).
     """
+    from mpl_toolkits.mplot3d import proj3d
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    v = _plot_coordinates(shape.vertices)
+    v = _plot_coordinates(shape.vertices, up)
     f = shape.faces
     if colors is None:
         rgb = to_rgb(np.asarray(values)[f].mean(1), vmin, vmax, cmap)
@@ -71,9 +165,46 @@ def draw_shape(ax, shape, values, vmin, vmax, cmap=DEFAULT_CMAP, elev=20, azim=-
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1), zoom=zoom)
+    if azim is None:
+        azim = facing_azimuth(v, None if colors is not None else values, f, elev)
     ax.view_init(elev=elev, azim=azim)
     ax.set_axis_off()
+    # Fill the panel: enlarge up to ``zoom``, but never so far that the shape,
+    # seen from this side, is cut off (a side view of a long body is wide).
+    ax.set_box_aspect((1, 1, 1), zoom=1.0)
+    x, y, _ = proj3d.proj_transform(v[:, 0], v[:, 1], v[:, 2], ax.get_proj())
+    seen = ax.transData.transform(np.column_stack([x, y]))
+    extent = np.ptp(seen, axis=0)
+    fit = FILL * min(ax.bbox.width / max(extent[0], 1e-9), ax.bbox.height / max(extent[1], 1e-9))
+    ax.set_box_aspect((1, 1, 1), zoom=min(zoom, fit))
+    if points is None or len(points) == 0:
+        return np.zeros((0, 2))
+    points = np.asarray(points, dtype=np.int64)
+    if point_colors is None:
+        point_colors = POINT_PALETTE[np.arange(points.size) % len(POINT_PALETTE)]
+    p = v[points]
+    # drawn over the surface: mplot3d's depth sorting would bury points in it
+    ax.computed_zorder = False
+    poly.set_zorder(1)
+    ax.scatter(
+        p[:, 0], p[:, 1], p[:, 2], c=point_colors, s=30, edgecolors="black", linewidths=0.6, depthshade=False, zorder=5
+    )
+    x, y, _ = proj3d.proj_transform(p[:, 0], p[:, 1], p[:, 2], ax.get_proj())
+    return np.column_stack([x, y])
+
+
+def join_points(fig, ax_a, xy_a, ax_b, xy_b, colors=None):
+    """Lines joining corresponding points of two panels (from :func:`draw_shape`)."""
+    from matplotlib.patches import ConnectionPatch
+
+    if colors is None:
+        colors = POINT_PALETTE[np.arange(len(xy_a)) % len(POINT_PALETTE)]
+    for a, b, c in zip(xy_a, xy_b, colors):
+        fig.add_artist(
+            ConnectionPatch(
+                xyA=tuple(a), coordsA=ax_a.transData, xyB=tuple(b), coordsB=ax_b.transData, color=c, lw=1.0, alpha=0.8
+            )
+        )
 
 
 def plot_singular_values(ax: Axes, singular_values: ArrayLike, selected: int | None = None) -> None:
@@ -127,12 +258,15 @@ def plot_analysis(
     index: int = 0,
     cmap: str = DEFAULT_CMAP,
     elev: float = 20,
-    azim: float = -65,
+    azim: float | None = None,
     figsize: tuple[float, float] = (12, 4.2),
     path: str | os.PathLike | None = None,
     dpi: int = 110,
     *,
     color_range: tuple[float, float] | None = None,
+    up: str | None = None,
+    points: ArrayLike | None = None,
+    lines: bool = False,
 ) -> Figure:
     """Figure of one indicator on both shapes plus the singular-value plot.
 
@@ -145,6 +279,17 @@ def plot_analysis(
         :func:`indicator_panels`), labelled so.
     color_range : (float, float), optional
         The shared colour range; default symmetric about 0 over both shapes.
+    elev, azim : float
+        Camera angles (degrees); ``azim`` None turns each shape so that its
+        strongest values face the viewer (:func:`facing_azimuth`).
+    up : str, optional
+        The shapes' up axis (:data:`mapwidget.viz.camera.UP_AXES`); default
+        detected from both (:func:`mapwidget.viz.camera.up_axis`).
+    points : (n_points,) int array_like, optional
+        Source vertices to mark (landmarks, picked vertices); their images
+        ``T(x)`` are marked on N in the same colours.
+    lines : bool
+        Join each marked point to its image by a line across the panels.
     path : str, optional
         Save the figure there.
 
@@ -154,6 +299,8 @@ def plot_analysis(
     """
     plt = require("matplotlib.pyplot", "a static figure")
 
+    up = _figure_up(up, analysis.source, analysis.target)
+    points = _checked_points(points, analysis.source.n_vertices)
     k = analysis.k
     index = index % k
     w_m, label_m, w_n, label_n = indicator_panels(analysis, index)
@@ -162,10 +309,13 @@ def plot_analysis(
     ax_m = fig.add_subplot(1, 3, 1, projection="3d")
     ax_n = fig.add_subplot(1, 3, 2, projection="3d")
     ax_s = fig.add_subplot(1, 3, 3)
-    draw_shape(ax_m, analysis.source, w_m, vmin, vmax, cmap, elev, azim)
-    draw_shape(ax_n, analysis.target, w_n, vmin, vmax, cmap, elev, azim)
-    ax_m.set_title(f"source M: {label_m}", fontsize=10)
-    ax_n.set_title(f"target N: {label_n}", fontsize=10)
+    xy_m = draw_shape(ax_m, analysis.source, w_m, vmin, vmax, cmap, elev, azim, up=up, points=points)
+    images = None if points is None else analysis.map[points]
+    xy_n = draw_shape(ax_n, analysis.target, w_n, vmin, vmax, cmap, elev, azim, up=up, points=images)
+    if lines and points is not None:
+        join_points(fig, ax_m, xy_m, ax_n, xy_n)
+    ax_m.set_title(_plain(_named("source M", analysis.source) + f": {label_m}"), fontsize=10)
+    ax_n.set_title(_plain(_named("target N", analysis.target) + f": {label_n}"), fontsize=10)
     plot_singular_values(ax_s, analysis.singular_values, selected=index)
     ax_s.set_title(sv_title(analysis), fontsize=10)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
@@ -188,7 +338,7 @@ def plot_shapes(
     shared: bool | Sequence = False,
     cmap: str = DEFAULT_CMAP,
     elev: float = 20,
-    azim: float = -65,
+    azim: float | None = None,
     zoom: float = 1.8,
     panel_size: float = 3.0,
     colorbar: bool = True,
@@ -197,6 +347,7 @@ def plot_shapes(
     *,
     color_range: tuple[float, float] | None = None,
     colorbar_label: str | None = None,
+    up: str | None = None,
 ) -> Figure:
     """A row (or grid) of shapes, each coloured by its own function.
 
@@ -218,6 +369,11 @@ def plot_shapes(
         Draw the colour bars: one per panel, per group, or one for all.
     colorbar_label : str, optional
         Title of the single bar when ``shared=True`` (default "shared scale").
+    elev, azim : float
+        Camera angles (degrees); ``azim`` None turns each shape so that its
+        strongest values face the viewer, one side per shape for all its panels.
+    up : str, optional
+        The shapes' up axis; default detected from all of them together.
     path : str, optional
         Save the figure there.
 
@@ -237,6 +393,7 @@ def plot_shapes(
         if len(groups) != len(panels):
             raise ValueError(f"shared has {len(groups)} labels but there are {len(panels)} panels; give one per panel")
     fixed = None if color_range is None else checked_range(color_range)
+    up = _figure_up(up, *(shape for shape, _, _ in panels))
     ncols = len(panels) if ncols is None else int(ncols)
     nrows = -(-len(panels) // ncols)
     fig = plt.figure(figsize=(panel_size * ncols, panel_size * nrows * 1.05))
@@ -253,9 +410,10 @@ def plot_shapes(
     order = list(dict.fromkeys(groups))
     ranges = {g: fixed or shared_range(*[v for v, h in zip(values, groups) if h == g]) for g in order}
     axes = {g: [] for g in order}
+    azims = _shape_azimuths(panels, values, up, elev) if azim is None else {}
     for i, ((shape, _, title), v, g) in enumerate(zip(panels, values, groups)):
         ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
-        draw_shape(ax, shape, v, *ranges[g], cmap, elev, azim, zoom)
+        draw_shape(ax, shape, v, *ranges[g], cmap, elev, azims.get(id(shape), azim), zoom, up=up)
         ax.set_title(title, fontsize=10)
         axes[g].append(ax)
     if colorbar:
@@ -355,7 +513,8 @@ def plot_diagnosis(
     n_regions: int = len(REGION_PALETTE),
     color_range: tuple[float, float] | None = None,
     elev: float = 20,
-    azim: float = -65,
+    azim: float | None = None,
+    up: str | None = None,
     path: str | os.PathLike | None = None,
     dpi: int = 110,
 ) -> Figure:
@@ -373,6 +532,10 @@ def plot_diagnosis(
     color_range : (float, float), optional
         Range of the score's colour bar; default 0 to max(2 × region level,
         99th percentile).
+    elev, azim, up
+        The camera, as in :func:`plot_analysis`; ``azim`` None turns M so that
+        its highest score faces the viewer, and N so that the images of the
+        regions do.
     path : str, optional
         Save the figure there.
 
@@ -383,22 +546,41 @@ def plot_diagnosis(
     plt = require("matplotlib.pyplot", "a static figure")
 
     d = diagnosis
+    up = _figure_up(up, d.source, d.target)
     n_panels = 3 + (t_true is not None)
     fig = plt.figure(figsize=(3.4 * n_panels, 4.4))
     fig.subplots_adjust(left=0, right=1, top=0.86, bottom=0.16, wspace=0.02)
     vmin, vmax = score_range(d.score) if color_range is None else checked_range(color_range)
     ax = fig.add_subplot(1, n_panels, 1, projection="3d")
-    draw_shape(ax, d.source, d.score, vmin, vmax, SCORE_CMAP, elev, azim, zoom=1.7)
+    if azim is None:
+        source_azim = facing_azimuth(_plot_coordinates(d.source.vertices, up), d.score, d.source.faces, elev)
+        target_azim = facing_azimuth(_plot_coordinates(d.target.vertices, up), d.pushed_score(), d.target.faces, elev)
+    else:
+        source_azim = target_azim = azim
+    draw_shape(ax, d.source, d.score, vmin, vmax, SCORE_CMAP, elev, source_azim, zoom=1.7, up=up)
     ax.set_title("score on M (high = likely wrong)", fontsize=9)
     sm = plt.cm.ScalarMappable(cmap=SCORE_CMAP, norm=plt.Normalize(vmin, vmax))
     fig.colorbar(sm, ax=ax, orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="score")
     shown = min(len(d.regions), n_regions, len(REGION_PALETTE))
     target_labels = d.target_labels(shown)
     ax = fig.add_subplot(1, n_panels, 2, projection="3d")
-    draw_shape(ax, d.source, None, 0, 1, colors=region_rgb(d.region_labels, shown), elev=elev, azim=azim, zoom=1.7)
+    draw_shape(
+        ax,
+        d.source,
+        None,
+        0,
+        1,
+        colors=region_rgb(d.region_labels, shown),
+        elev=elev,
+        azim=source_azim,
+        zoom=1.7,
+        up=up,
+    )
     ax.set_title(f"{len(d.regions)} problem region(s) on M", fontsize=9)
     ax = fig.add_subplot(1, n_panels, 3, projection="3d")
-    draw_shape(ax, d.target, None, 0, 1, colors=region_rgb(target_labels, shown), elev=elev, azim=azim, zoom=1.7)
+    draw_shape(
+        ax, d.target, None, 0, 1, colors=region_rgb(target_labels, shown), elev=elev, azim=target_azim, zoom=1.7, up=up
+    )
     ax.set_title("where they go on N (same colours)", fontsize=9)
     lines = [
         f"region {i + 1}: {100 * r.area_fraction:.1f}% of M, score {r.mean_score:.1f}, {r.dominant}"
@@ -411,9 +593,18 @@ def plot_diagnosis(
         err, idx = truth_errors(d, t_true, mask)
         ax = fig.add_subplot(1, n_panels, 4, projection="3d")
         draw_shape(
-            ax, d.source, None, 0, 1, colors=np.full((d.source.n_vertices, 3), 0.85), elev=elev, azim=azim, zoom=1.7
+            ax,
+            d.source,
+            None,
+            0,
+            1,
+            colors=np.full((d.source.n_vertices, 3), 0.85),
+            elev=elev,
+            azim=source_azim,
+            zoom=1.7,
+            up=up,
         )
-        p = _plot_coordinates(d.source.vertices[idx])
+        p = _plot_coordinates(d.source.vertices[idx], up)
         hi = max(2 * error_level, float(np.percentile(err, 95)))
         sc = ax.scatter(p[:, 0], p[:, 1], p[:, 2], c=err, cmap=SCORE_CMAP, vmin=0, vmax=hi, s=6, depthshade=False)
         labels = err > error_level
@@ -428,6 +619,25 @@ def plot_diagnosis(
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return fig
+
+
+def _checked_points(points, n_source):
+    """Marked source vertices as an int array (None stays None), or a ValueError naming the bad ones."""
+    if points is None:
+        return None
+    p = np.asarray(points).ravel()
+    if p.size and not np.issubdtype(p.dtype, np.integer):
+        raise ValueError(f"points must be vertex indices (integers), got dtype {p.dtype}")
+    p = p.astype(np.int64)
+    bad = p[(p < 0) | (p >= n_source)]
+    if bad.size:
+        raise ValueError(f"points must be source vertices in 0..{n_source - 1}; got {bad[:5].tolist()}")
+    return p
+
+
+def _named(role, shape):
+    """ "source M (cat0)": a panel's role and, when it has one, the shape's name."""
+    return f"{role} ({shape.name})" if shape.name else role
 
 
 def _plain(text):

@@ -1,0 +1,176 @@
+"""Every tutorial run in a real browser, in JupyterLab and in Notebook 7, as a user runs it.
+
+Each notebook, without its committed outputs, is opened and run with "Run All"
+(progress bars on, as a user has them). Then: every cell ran, no cell shows an
+error, no stderr box is empty (a progress bar drawn in a worker process left
+those), and every 3D canvas shows a shape. A notebook whose inspector is named
+with markup checks that text from files stays text: in the live widget and in
+the exported HTML page, no script runs and the name reads as written.
+"""
+
+from __future__ import annotations
+
+import shutil
+import time
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from helpers import KERNEL_IDLE_JS, data_dir, launch_chromium, png_array, require_chromium, start_jupyter, stop_jupyter
+
+pytestmark = pytest.mark.ui
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+PAYLOAD = "<img src=x onerror=alert(1)>"
+
+XSS_CELL = f"""
+import numpy as np
+import mapwidget as mw
+from mapwidget import datasets
+from mapwidget.shape import Shape
+
+d = datasets.demo_pair(subdivisions=3)
+name = {PAYLOAD!r}
+source = Shape(d.source.vertices, d.source.faces, name=name)
+target = Shape(d.target.vertices, d.target.faces, name=name + " (target)")
+ins = mw.MapInspector(source, target, d.map, k=10, k_max=20)
+ins.view = "regions"
+ins.save_html("xss.html")
+ins
+"""
+
+
+def _stripped(path, out):
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
+    nbformat.write(nb, out)
+
+
+@pytest.fixture(scope="module", params=["lab", "notebook"])
+def server(request, tmp_path_factory):
+    require_chromium()
+    root = tmp_path_factory.mktemp(f"run-{request.param}")
+    for path in NOTEBOOKS:
+        _stripped(path, root / path.name)
+    for extra in (ROOT / "notebooks").iterdir():  # files the notebooks read beside them
+        if extra.is_file() and extra.suffix != ".ipynb":
+            shutil.copy(extra, root / extra.name)
+    xss = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(XSS_CELL.strip())])
+    xss.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nbformat.write(xss, root / "xss.ipynb")
+    proc, base = start_jupyter(root, request.param, progress=True)
+    yield request.param, base, root
+    stop_jupyter(proc)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = launch_chromium(p)
+        yield b
+        b.close()
+
+
+def _url(base, front_end, name):
+    stem = Path(name).stem
+    return f"{base}/lab/workspaces/{stem}/tree/{name}" if front_end == "lab" else f"{base}/notebooks/{name}"
+
+
+_CELLS_JS = """() => {
+    const nb = window.jupyterapp.shell.currentWidget.content;
+    return nb.widgets.filter(c => c.model.type === 'code').map(c => ({
+        count: c.model.executionCount,
+        outputs: c.model.outputs.toJSON(),
+    }));
+}"""
+
+
+def _run_all(browser, url, dialogs, timeout=600):
+    """Open a notebook, Run All, and wait until every code cell has run and the kernel is idle."""
+    page = browser.new_page(viewport={"width": 1400, "height": 1200})
+    page.on("dialog", lambda dialog: (dialogs.append(dialog.message), dialog.dismiss()))
+    page.goto(url)
+    page.wait_for_function(KERNEL_IDLE_JS, timeout=120_000)
+    page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        page.wait_for_timeout(1000)
+        cells = page.evaluate(_CELLS_JS)
+        if all(c["count"] for c in cells) and page.evaluate(KERNEL_IDLE_JS):
+            break
+    page.wait_for_timeout(3000)  # let WebGL draw
+    return page, page.evaluate(_CELLS_JS)
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_runs_clean_in_the_browser(server, browser, path):
+    front_end, base, _ = server
+    nb = nbformat.read(path, as_version=4)
+    if nb.metadata.get("mapwidget", {}).get("needs_data") and data_dir() is None:
+        pytest.fail(f"{path.name} needs the shared data: export MAPWIDGET_DATA=../shared/data")
+    dialogs = []
+    page, cells = _run_all(browser, _url(base, front_end, path.name), dialogs)
+    try:
+        assert all(c["count"] for c in cells), f"{path.name}: not every cell ran in {front_end}"
+        errors = [o for c in cells for o in c["outputs"] if o["output_type"] == "error"]
+        assert not errors, [f"{o['ename']}: {o['evalue']}" for o in errors]
+        streams = [o for c in cells for o in c["outputs"] if o["output_type"] == "stream" and o["name"] == "stderr"]
+        blank = [o for o in streams if not "".join(o["text"]).strip()]
+        assert not blank, f"{path.name}: {len(blank)} empty stderr box(es) in {front_end}"
+        boxes = page.evaluate(
+            "() => Array.from(document.querySelectorAll('[data-mime-type=\"application/vnd.jupyter.stderr\"]'))"
+            ".map(e => e.innerText.trim())"
+        )
+        assert "" not in boxes, f"{path.name}: an empty pink box is on the page in {front_end}"
+        text = page.inner_text("body")
+        assert "Error displaying widget" not in text and "Failed to load model class" not in text
+        canvases = page.locator(".jupyter-widgets canvas")
+        for i in range(canvases.count()):
+            canvas = canvases.nth(i)
+            canvas.scroll_into_view_if_needed()
+            page.wait_for_timeout(300)
+            shot = png_array(canvas.screenshot())
+            assert shot.std() > 10, f"{path.name}: 3D canvas {i} is blank in {front_end}"
+        assert not dialogs
+    finally:
+        page.close()
+
+
+def test_names_from_files_stay_text(server, browser):
+    front_end, base, root = server
+    dialogs = []
+    page, cells = _run_all(browser, _url(base, front_end, "xss.ipynb"), dialogs, timeout=300)
+    try:
+        assert all(c["count"] for c in cells)
+        assert not [o for c in cells for o in c["outputs"] if o["output_type"] == "error"]
+        page.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 2")
+        page.wait_for_timeout(1500)
+        text = page.inner_text(".jp-OutputArea")
+        assert PAYLOAD in text  # the title reads as written
+        assert page.locator(".jp-OutputArea img[src='x']").count() == 0  # and made no element
+        assert not dialogs, dialogs
+    finally:
+        page.close()
+    # the exported page, offline from file://
+    html_file = root / "xss.html"
+    assert html_file.exists()
+    context = browser.new_context()
+    context.route("**/*", lambda route: route.continue_() if route.request.url.startswith("file:") else route.abort())
+    page = context.new_page()
+    page.on("dialog", lambda dialog: (dialogs.append(dialog.message), dialog.dismiss()))
+    try:
+        page.goto(html_file.as_uri())
+        page.wait_for_timeout(2000)
+        assert PAYLOAD in page.inner_text("body") and PAYLOAD in page.title()
+        assert page.locator("img[src='x']").count() == 0
+        assert not dialogs, dialogs
+        shot = png_array(page.locator("#canvas-source").screenshot())
+        assert shot.std() > 10
+    finally:
+        context.close()
