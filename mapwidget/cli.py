@@ -236,6 +236,7 @@ def _diagnose(args):
         + (f", {100 * d.reverse_orientation:.1f}% of the reverse map's" if d.reverse_orientation is not None else "")
         + (": the map MIRRORS the shape (flipped)" if d.flipped else ": orientation kept (not flipped)")
     )
+    curve = None
     if truth is not None:
         t_true, mask = truth
         curve = error_curve(target, t, t_true, mask=mask)
@@ -255,7 +256,8 @@ def _diagnose(args):
         matplotlib.use("Agg")
         from .viz.static import plot_diagnosis
 
-        kwargs = {} if truth is None else {"t_true": truth[0], "mask": truth[1]}
+        # the error curve above holds the true errors: the figure does not recompute them
+        kwargs = {} if truth is None else {"t_true": truth[0], "mask": truth[1], "curve": curve}
         fig = plot_diagnosis(d, **kwargs)
         if args.output.lower().endswith(".png"):
             fig.savefig(args.output, dpi=110, bbox_inches="tight")

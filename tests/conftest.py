@@ -2,7 +2,7 @@ import os
 
 import pytest
 
-from helpers import data_dir
+from helpers import data_dir, session_cache
 
 # Progress bars off and a private cache for the whole test run; tests that
 # exercise the cache point MAPWIDGET_CACHE at their own folder.
@@ -16,7 +16,7 @@ os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 
 @pytest.fixture(autouse=True)
 def _isolated_cache(tmp_path_factory, monkeypatch):
-    monkeypatch.setenv("MAPWIDGET_CACHE", str(tmp_path_factory.getbasetemp() / "cache"))
+    monkeypatch.setenv("MAPWIDGET_CACHE", str(session_cache(tmp_path_factory)))
 
 
 @pytest.fixture(scope="session")

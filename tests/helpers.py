@@ -59,10 +59,18 @@ def run_cli(*args, cwd=None, **kwargs):
     )
 
 
-def start_jupyter(root, front_end, progress=False):
+def session_cache(tmp_path_factory):
+    """The basis cache of this test session (never the user's; conftest points every test at it)."""
+    return tmp_path_factory.getbasetemp() / "cache"
+
+
+def start_jupyter(root, front_end, cache, progress=False):
     """A JupyterLab (``"lab"``) or Notebook 7 server on 127.0.0.1 serving ``root``, no token.
 
-    Kernels run with progress bars off unless ``progress`` (bars as a user sees them).
+    Kernels run with progress bars off unless ``progress`` (bars as a user sees
+    them), and keep their bases in ``cache``: pass the session's cache folder
+    (conftest's), so that no run depends on the user's cache and the notebook
+    checks later in the session find the bases the browser runs solved.
 
     Returns ``(process, base_url)`` once the server answers; fails the test with
     the end of its log if it does not start. Stop it with :func:`stop_jupyter`.
@@ -81,6 +89,7 @@ def start_jupyter(root, front_end, progress=False):
     env = dict(
         os.environ,
         MAPWIDGET_PROGRESS="on" if progress else "off",
+        MAPWIDGET_CACHE=str(cache),
         JUPYTER_CONFIG_DIR=str(Path(root) / ".config"),
         JUPYTER_RUNTIME_DIR=str(Path(root) / ".runtime"),
     )

@@ -15,7 +15,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from helpers import KERNEL_IDLE_JS, launch_chromium, png_array, require_chromium, start_jupyter, stop_jupyter
+from helpers import (
+    KERNEL_IDLE_JS,
+    launch_chromium,
+    png_array,
+    require_chromium,
+    session_cache,
+    start_jupyter,
+    stop_jupyter,
+)
 
 pytestmark = pytest.mark.ui
 
@@ -42,7 +50,7 @@ def server(request, tmp_path_factory):
     empty = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])
     empty.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     nbformat.write(empty, root / "baseline.ipynb")
-    proc, base = start_jupyter(root, request.param)
+    proc, base = start_jupyter(root, request.param, session_cache(tmp_path_factory))
     collection = nbformat.v4.new_notebook(
         cells=[
             nbformat.v4.new_code_cell(

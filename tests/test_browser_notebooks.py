@@ -17,7 +17,16 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from helpers import KERNEL_IDLE_JS, data_dir, launch_chromium, png_array, require_chromium, start_jupyter, stop_jupyter
+from helpers import (
+    KERNEL_IDLE_JS,
+    data_dir,
+    launch_chromium,
+    png_array,
+    require_chromium,
+    session_cache,
+    start_jupyter,
+    stop_jupyter,
+)
 
 pytestmark = pytest.mark.ui
 
@@ -62,7 +71,7 @@ def server(request, tmp_path_factory):
     xss = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(XSS_CELL.strip())])
     xss.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     nbformat.write(xss, root / "xss.ipynb")
-    proc, base = start_jupyter(root, request.param, progress=True)
+    proc, base = start_jupyter(root, request.param, session_cache(tmp_path_factory), progress=True)
     yield request.param, base, root
     stop_jupyter(proc)
 
@@ -100,11 +109,11 @@ def _run_all(browser, url, dialogs, timeout=600):
     page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
     deadline = time.time() + timeout
     while time.time() < deadline:
-        page.wait_for_timeout(1000)
+        page.wait_for_timeout(500)
         cells = page.evaluate(_CELLS_JS)
         if all(c["count"] for c in cells) and page.evaluate(KERNEL_IDLE_JS):
             break
-    page.wait_for_timeout(3000)  # let WebGL draw
+    page.wait_for_timeout(1500)  # let WebGL draw
     return page, page.evaluate(_CELLS_JS)
 
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import launch_chromium, require_chromium, start_jupyter, stop_jupyter
+from helpers import launch_chromium, require_chromium, session_cache, start_jupyter, stop_jupyter
 
 pytestmark = pytest.mark.ui
 
@@ -33,7 +33,7 @@ def server(request, tmp_path_factory):
     root = tmp_path_factory.mktemp(f"static-{request.param}")
     for path in NOTEBOOKS:
         shutil.copy(path, root / path.name)
-    proc, base = start_jupyter(root, request.param)
+    proc, base = start_jupyter(root, request.param, session_cache(tmp_path_factory))
     yield request.param, base
     stop_jupyter(proc)
 

@@ -63,7 +63,7 @@ def test_plot_error_curves_draws_each_map_with_its_auc(tmp_path):
     plt.close("all")
 
 
-def test_plot_diagnosis_with_and_without_truth(tmp_path):
+def test_plot_diagnosis_with_and_without_truth(tmp_path, monkeypatch):
     demo = datasets.demo_pair(subdivisions=3)
     d = mw.diagnose_map(demo.source, demo.target, demo.map)
     fig = plot_diagnosis(d, path=tmp_path / "d.png")
@@ -75,6 +75,14 @@ def test_plot_diagnosis_with_and_without_truth(tmp_path):
     titles = [ax.get_title() for ax in fig.axes]
     auc_title = next(t for t in titles if "AUC of score" in t)
     assert float(auc_title.rsplit(" ", 1)[1]) > 0.9  # the planted patch is the only error
+    # with the error curve at hand (the CLI has it) the errors are not computed again
+    curve = mw.error_curve(demo.target, demo.map, truth)
+    import mapwidget.viz.static as static
+
+    monkeypatch.setattr(static, "truth_errors", lambda *a: pytest.fail("true errors computed twice"))
+    again = plot_diagnosis(d, t_true=truth, curve=curve)
+    assert auc_title in [ax.get_title() for ax in again.axes]
+    monkeypatch.undo()
     with pytest.raises(ValueError, match="color_range must be"):
         plot_diagnosis(d, color_range=(1, 0))
 

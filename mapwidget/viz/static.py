@@ -509,6 +509,7 @@ def plot_diagnosis(
     *,
     t_true: ArrayLike | None = None,
     mask: ArrayLike | None = None,
+    curve: ErrorCurve | None = None,
     error_level: float = 0.05,
     n_regions: int = len(REGION_PALETTE),
     color_range: tuple[float, float] | None = None,
@@ -527,6 +528,9 @@ def plot_diagnosis(
         Ground truth (e.g. from :func:`mapwidget.map_from_vts`); adds a panel
         with the true geodesic error at the known vertices and the ROC AUC of
         the score against ``error > error_level`` there.
+    curve : ErrorCurve, optional
+        The same truth's :func:`mapwidget.error_curve`, when it is at hand: its
+        per-vertex errors are used instead of being computed again.
     n_regions : int
         Regions drawn in colour (at most the palette's 9); the rest are grey.
     color_range : (float, float), optional
@@ -549,7 +553,9 @@ def plot_diagnosis(
     up = _figure_up(up, d.source, d.target)
     n_panels = 3 + (t_true is not None)
     fig = plt.figure(figsize=(3.4 * n_panels, 4.4))
-    fig.subplots_adjust(left=0, right=1, top=0.86, bottom=0.16, wspace=0.02)
+    # room under the panels for the region lines (one per region shown, and the verdict)
+    n_lines = min(len(d.regions), n_regions, len(REGION_PALETTE)) + 1
+    fig.subplots_adjust(left=0, right=1, top=0.86, bottom=0.13 + 0.03 * n_lines, wspace=0.02)
     vmin, vmax = score_range(d.score) if color_range is None else checked_range(color_range)
     ax = fig.add_subplot(1, n_panels, 1, projection="3d")
     if azim is None:
@@ -590,7 +596,7 @@ def plot_diagnosis(
     lines.append(f"{100 * d.orientation:.0f}% of triangles reversed: {verdict}")
     fig.text(0.01, 0.0, _plain("\n".join(lines)), fontsize=7, ha="left", va="bottom")
     if t_true is not None:
-        err, idx = truth_errors(d, t_true, mask)
+        err, idx = truth_errors(d, t_true, mask) if curve is None else (curve.errors, curve.vertices)
         ax = fig.add_subplot(1, n_panels, 4, projection="3d")
         draw_shape(
             ax,
