@@ -525,3 +525,19 @@ def test_the_readme_traits_example_runs_as_documented():
     assert (ins.k, ins.end, ins.index, ins.selected_vertex, ins.landmarks) == (10, "shrink", 1, 3, [3, 40])
     assert ins.color_range == (-2.0, 2.0) and ins.k_slider.value == 10
     assert seen == []  # the refused value changed nothing, so the observer saw nothing
+
+
+def test_scale_and_index_change_together_under_hold(demo):
+    _, ins = demo
+    ins.k = 10
+    with ins.hold_trait_notifications():
+        ins.k = 30
+        ins.index = 25  # beyond the old k, within the new one
+    assert (ins.k, ins.index, ins.analysis.k, ins.index_slider.value) == (30, 25, 30, 25)
+    ins.k = 10
+    with ins.hold_trait_notifications():  # the other order: the index is notified first
+        ins.index = 10
+        ins.index = 28
+        ins.k = 30
+    assert (ins.index, ins.index_slider.value, ins.index_slider.max) == (28, 28, 30)
+    ins.k, ins.index = 20, 1

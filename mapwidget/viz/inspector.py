@@ -389,9 +389,6 @@ class MapInspector(Inspector, w.VBox):
     def max_k(self) -> int:
         return self._full.max_k
 
-    def _scale(self):
-        return self.analysis.k
-
     @property
     def selected_index(self):
         """Position of the shown singular vector in the descending order (0-based)."""
@@ -424,6 +421,9 @@ class MapInspector(Inspector, w.VBox):
             self.index_slider.max = self.analysis.k
             if self.index > self.analysis.k:
                 self.index = self.analysis.k
+            # under hold_trait_notifications the index may have been shown first,
+            # clamped by the slider's old maximum
+            self._sync_control("index")
         elif name == "linked":
             self._link_cameras()
         else:

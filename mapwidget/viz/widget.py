@@ -121,7 +121,8 @@ class Inspector:
         return _checked_color_range(proposal["value"])
 
     def _scale(self):
-        """The k that bounds ``index``."""
+        """The k that bounds ``index``: the trait's own value, so that inside
+        ``hold_trait_notifications`` a new ``k`` and ``index`` are checked together."""
         return self.k
 
     def _start(self):
