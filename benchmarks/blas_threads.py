@@ -22,7 +22,7 @@ import numpy as np
 from threadpoolctl import threadpool_info
 
 import mapwidget as mw
-from mapwidget import solvers
+from mapwidget import parallel, solvers
 
 HERE = Path(__file__).resolve().parent
 CASES = [("faust/tr_reg_000.off", 1000), ("large/david0.off", 300)]
@@ -38,16 +38,16 @@ def main():
     data = Path(os.environ.get("MAPWIDGET_DATA", HERE.parent.parent / "shared" / "data"))
     blas = sorted({i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"})
     print(f"# {time.strftime('%Y-%m-%d')} on {os.cpu_count()} cores, BLAS default threads {blas}, 2 workers")
-    shared_out = solvers.blas_threads_per_job
+    shared_out = parallel.blas_threads_per_job
     for path, k in CASES:
         shape = mw.load_shape(data / path)
         W, mass = shape.stiffness, shape.voronoi_mass / shape.voronoi_mass.sum()
         ours, vals = _solve(W, mass, k)
-        solvers.blas_threads_per_job = lambda n_jobs: None  # the baseline: workers at BLAS's default
+        parallel.blas_threads_per_job = lambda n_jobs: None  # the baseline: workers at BLAS's default
         try:
             base, base_vals = _solve(W, mass, k)
         finally:
-            solvers.blas_threads_per_job = shared_out
+            parallel.blas_threads_per_job = shared_out
         same = np.allclose(vals, base_vals, rtol=1e-10, atol=1e-12 * vals.max())
         print(
             f"{path} k={k}: shared out {ours:.1f} s, BLAS default in workers {base:.1f} s, ratio {base / ours:.2f}; same eigenvalues: {same}",

@@ -10,16 +10,10 @@ The engine (this package, minus :mod:`mapwidget.viz`) needs only numpy, scipy
 and trimesh. The widget layer is imported lazily: ``mapwidget.MapInspector``.
 """
 
-from .analysis import (
-    CollectionAnalysis,
-    Indicators,
-    MapAnalysis,
-    analyze_collection,
-    analyze_fmap,
-    analyze_map,
-    reconstruction_error,
-)
-from .diagnosis import MapDiagnosis, Region, diagnose_map
+from .analysis import CollectionAnalysis, Indicators, MapAnalysis, analyze_fmap
+from .config import config_context, get_config
+from .correspondence import Correspondence, analyze_collection, analyze_map, diagnose_map, reconstruction_error
+from .diagnosis import MapDiagnosis, Region
 from .evaluation import compare_maps, evaluate, save_npz
 from .exceptions import MapWarning, MeshWarning
 from .fmap import functional_map, pullback
@@ -36,6 +30,7 @@ from .metrics import (
     support_area,
 )
 from .shape import Shape, check_map
+from .spec import SpectralSpec
 from .spectrum import LaplaceBasis, hks, laplace_basis, vertex_measure
 
 __version__ = "0.2.0.dev0"
@@ -70,6 +65,10 @@ def __getattr__(name):
 
 
 __all__ = [
+    "Correspondence",
+    "SpectralSpec",
+    "config_context",
+    "get_config",
     "Shape",
     "as_shape",
     "check_map",

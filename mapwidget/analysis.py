@@ -10,34 +10,29 @@ import json
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import partial
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .fmap import functional_map, pullback, spectral_to_pointwise
+from .fmap import pullback, spectral_to_pointwise
 from .io import ShapeLike, as_shape
-from .measures import DEFAULT_HKS_TIME, MeasureLike
 from .metrics import area_distortion, distance_unit, errors_at, orthogonality_error, truth_vertices
-from .progress import progress_bar
 from .shape import Shape, check_map
-from .solvers import parallel_calls, sign_flips
-from .spectrum import LaplaceBasis, as_basis, laplace_basis
+from .solvers import sign_flips
+from .spec import SpectralSpec
+from .spectrum import BasisStore, LaplaceBasis, as_basis
 
 __all__ = [
     "MapAnalysis",
     "Indicators",
-    "analyze_map",
-    "analyze_collection",
     "CollectionAnalysis",
-    "reconstruction_error",
     "default_k_source",
-    "compute_bases",
+    "checked_k",
     "OPERATORS",
-    "DIRECTIONS",
     "CONVENTIONS",
+    "DEFAULT_RANKS",
     "analyze_fmap",
-    "oriented",
 ]
 
 _FORMAT = "mapwidget.MapAnalysis/1"
@@ -53,6 +48,18 @@ OPERATORS = {
 def default_k_source(k: int, n_vertices: int) -> int:
     """``max(10 k, 100)``, capped by what a mesh with ``n_vertices`` allows."""
     return int(min(max(10 * k, 100), n_vertices - 1))
+
+
+def checked_k(k: int, target: Shape | LaplaceBasis, extra: int = 0) -> int:
+    """``k`` as an int, or a ValueError unless ``1 <= k`` and ``k + extra < n_target``."""
+    k = int(k)
+    if k < 1:
+        raise ValueError(f"k must be a positive integer, got {k}")
+    if k + extra >= target.n_vertices:
+        raise ValueError(
+            f"k={k} but the target has only {target.n_vertices} vertices; use k <= {target.n_vertices - 1 - extra}"
+        )
+    return k
 
 
 @dataclass(frozen=True)
@@ -76,56 +83,10 @@ class Indicators:
     source_functions: np.ndarray
 
 
-def _split_measure(measure):
-    if isinstance(measure, tuple):
-        if len(measure) != 2:
-            raise ValueError(f"a measure tuple must be (source_measure, target_measure), got {len(measure)} items")
-        return measure
-    return measure, measure
-
-
-def _measure_label(measure):
-    return measure if isinstance(measure, str) else "custom"
-
-
-def compute_bases(
-    source: ShapeLike,
-    target: ShapeLike,
-    k: int,
-    k_source: int,
-    measure: MeasureLike = "area",
-    *,
-    normalize: bool = True,
-    hks_time: float = DEFAULT_HKS_TIME,
-    solver: str = "auto",
-    cache: bool = True,
-    progress: bool | None = None,
-) -> tuple[LaplaceBasis, LaplaceBasis]:
-    """The source basis (k_source functions) and target basis (k functions).
-
-    When source and target are the same mesh under the same measure, one solve
-    serves both. The keyword options are those of :func:`mapwidget.laplace_basis`.
-
-    Returns
-    -------
-    source_basis, target_basis : LaplaceBasis
-    """
-    basis_kwargs = dict(normalize=normalize, hks_time=hks_time, solver=solver, cache=cache, progress=progress)
-    ms, mt = _split_measure(measure)
-    same = source.fingerprint == target.fingerprint and isinstance(ms, str) and isinstance(mt, str) and ms == mt
-    if same:
-        big = laplace_basis(source, max(k, k_source), measure=ms, **basis_kwargs)
-        return big.truncate(k_source), big.truncate(k)
-    return (
-        laplace_basis(source, k_source, measure=ms, **basis_kwargs),
-        laplace_basis(target, k, measure=mt, **basis_kwargs),
-    )
-
-
 class MapAnalysis:
     """Functional map of ``T: M → N`` and its singular value decomposition.
 
-    Usually made by :func:`analyze_map`. ``C = U diag(s) Vᵀ``; the right singular
+    Usually made by :func:`mapwidget.analyze_map` or :meth:`mapwidget.Correspondence.analyze`. ``C = U diag(s) Vᵀ``; the right singular
     vectors give functions on the target N, ordered by descending singular
     value: the first ones mark where N receives too much measure (stretch), the
     last ones where it receives too little or none (shrink).
@@ -163,27 +124,33 @@ class MapAnalysis:
 
     def __init__(
         self,
-        source: ShapeLike,
-        target: ShapeLike,
-        t: ArrayLike,
+        source: ShapeLike | None,
+        target: ShapeLike | None,
+        t: ArrayLike | None,
         source_basis: LaplaceBasis,
         target_basis: LaplaceBasis,
         k: int | None = None,
-        measure: tuple[str, str] = ("area", "area"),
+        measure: tuple[str, str] | None = None,
         operator: str = "area",
-        _svd=None,
-        _C_full=None,
-        _checked=False,
+        *,
+        spec: SpectralSpec | None = None,
+        correspondence: Any = None,
+        store: BasisStore | None = None,
+        default_source: bool = False,
+        _svd: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+        _C_full: np.ndarray | None = None,
+        _checked: bool = False,
     ):
         # a functional map given as a matrix (analyze_fmap) may come without shapes or point map
         self.source = None if source is None else as_shape(source, "source")
         self.target = None if target is None else as_shape(target, "target")
+        self.map: np.ndarray | None
         if t is None:
             if _C_full is None:
                 raise ValueError("MapAnalysis needs the point map t or the functional map (analyze_fmap)")
             self.map = None
-        elif _checked:  # analyze_map has validated (and warned about) the map already
-            self.map = t
+        elif _checked:  # the correspondence has validated (and warned about) the map already
+            self.map = np.asarray(t)
         else:
             self.map = check_map(t, source_basis.n_vertices, target_basis.n_vertices, warn_coverage=False)
         for shape, basis, role in ((self.source, source_basis, "source"), (self.target, target_basis, "target")):
@@ -203,7 +170,21 @@ class MapAnalysis:
                 "least as large as the scale, or the small singular values only measure "
                 "the truncation; raise k_source"
             )
-        self.measure = tuple(measure)
+        #: The spectral spec the bases were solved for (None for bases given from outside).
+        self.spec = spec
+        #: The correspondence the analysis came from (None for a functional map given as a matrix,
+        #: or an analysis loaded from a file).
+        self.correspondence = correspondence
+        # where other options find their bases (shared with the correspondence)
+        self._store = store
+        # the source basis has analyze_map's default size for k, so that another k gets its default too
+        self._default_source = bool(default_source)
+        self.measure: tuple[str, str]
+        if spec is not None:
+            self.measure = spec.labels
+        else:
+            ms, mt = measure if measure is not None else ("area", "area")
+            self.measure = (ms, mt)
         if operator not in OPERATORS:
             raise ValueError(f"operator must be one of {sorted(OPERATORS)}, got {operator!r}")
         self.operator = operator
@@ -212,7 +193,11 @@ class MapAnalysis:
                 f"the conformal operator at k={self.k} needs k + 1 = {self.k + 1} target functions (the constant "
                 f"one has no Dirichlet energy and is skipped), but the target basis has {target_basis.k}"
             )
-        self._C_full = functional_map(source_basis, target_basis, self.map) if _C_full is None else _C_full
+        if _C_full is None:
+            assert self.map is not None  # checked above: without a point map the matrix is given
+            # C = Φ_Mᵀ F_M Φ_N[t, :]: the pull-back of each target function, projected on M's basis
+            _C_full = source_basis.project(pullback(target_basis.eigenvectors, self.map))
+        self._C_full = _C_full
         self.C = self._C_full[:, : self.k]
         if _svd is None:
             U, s, V = self._area_svd() if operator == "area" else self._conformal_svd()
@@ -282,18 +267,19 @@ class MapAnalysis:
         w = self.target_basis.eigenvectors[:, : self.V.shape[0]] @ self.V[:, idx]
         return Indicators(idx, self.singular_values[idx], w, self._pulled_back(self.V[:, idx]))
 
-    def _check_r(self, r: int) -> int:
+    def checked_rank(self, r: int) -> int:
+        """``r`` as an int, or a ValueError unless ``1 <= r <= k``."""
         if not 1 <= int(r) <= self.k:
             raise ValueError(f"r must be between 1 and k={self.k}, got {r}")
         return int(r)
 
     def stretch(self, r: int = 1) -> Indicators:
         """The r most stretching pairs ``(w_h, s_h)``: largest singular values first."""
-        return self.indicators(np.arange(self._check_r(r)))
+        return self.indicators(np.arange(self.checked_rank(r)))
 
     def shrink(self, r: int = 1) -> Indicators:
         """The r most shrinking pairs ``(w_l, s_l)``: smallest singular value first."""
-        r = self._check_r(r)
+        r = self.checked_rank(r)
         return self.indicators(np.arange(self.k - 1, self.k - 1 - r, -1))
 
     # -- scale -----------------------------------------------------------------
@@ -316,7 +302,108 @@ class MapAnalysis:
             k=k,
             measure=self.measure,
             operator=self.operator,
+            spec=self.spec,
+            correspondence=self.correspondence,
+            store=self._store,
+            default_source=self._default_source,
             _C_full=self._C_full,
+            _checked=True,
+        )
+
+    def with_options(self, **changes: Any) -> MapAnalysis:
+        """The analysis of the same map with some options changed; nothing else need be passed again.
+
+        Parameters
+        ----------
+        **changes
+            Any of ``k``, ``k_source``, ``operator``, and the spectral options
+            ``measure``, ``normalize``, ``hks_time``, ``solver`` (see
+            :class:`mapwidget.SpectralSpec`).
+
+        Returns
+        -------
+        MapAnalysis
+            As :func:`mapwidget.analyze_map` would make it with the new options:
+            a new ``k`` takes the default source basis for that ``k`` unless
+            this analysis was made with an explicit ``k_source``. Only what
+            changed is recomputed: bases already solved for the correspondence
+            (in memory or in the disk cache) are reused, a smaller ``k`` needs
+            no solve at all.
+
+        Examples
+        --------
+        >>> hks = analysis.with_options(measure="hks")  # doctest: +SKIP
+        >>> finer = analysis.with_options(k=50)  # doctest: +SKIP
+        """
+        allowed = {"k", "k_source", "operator", "measure", "normalize", "hks_time", "solver"}
+        unknown = sorted(set(changes) - allowed)
+        if unknown:
+            raise ValueError(f"with_options takes {', '.join(sorted(allowed))}; got {', '.join(unknown)}")
+        k = int(changes.pop("k", self.k))
+        operator = changes.pop("operator", self.operator)
+        k_source = changes.pop("k_source", None if self._default_source else self.k_source)
+        if self.map is None or self.spec is None or self.source is None or self.target is None:
+            if changes or operator != self.operator or k_source not in (None, self.k_source):
+                raise ValueError(
+                    "this analysis was made from a functional map given as a matrix (analyze_fmap): only k can "
+                    "change (at_scale); pass the shapes and the point map to analyze_map for more"
+                )
+            return self.at_scale(k)
+        spec = self.spec.replace(**changes) if changes else self.spec
+        return MapAnalysis.from_pair(
+            self.source,
+            self.target,
+            self.map,
+            k,
+            k_source=k_source,
+            operator=operator,
+            spec=spec,
+            store=self._store,
+            correspondence=self.correspondence,
+        )
+
+    @classmethod
+    def from_pair(
+        cls,
+        source: Shape,
+        target: Shape,
+        t: np.ndarray,
+        k: int = 30,
+        *,
+        k_source: int | None = None,
+        operator: str = "area",
+        spec: SpectralSpec | None = None,
+        store: BasisStore | None = None,
+        correspondence: Any = None,
+    ) -> MapAnalysis:
+        """The analysis of a map that has been checked (``Correspondence.analyze`` calls this).
+
+        Bases come from ``store`` (solved there on first use); ``k_source``
+        None is :func:`default_k_source`. When source and target are one mesh
+        under one measure, one basis serves both sides.
+        """
+        if operator not in OPERATORS:
+            raise ValueError(f"operator must be one of {sorted(OPERATORS)}, got {operator!r}")
+        spec = SpectralSpec() if spec is None else spec
+        store = BasisStore() if store is None else store
+        k = checked_k(k, target, extra=int(operator == "conformal"))
+        default_source = k_source is None
+        k_source = max(k, default_k_source(k, source.n_vertices)) if k_source is None else int(k_source)
+        # the larger side first: a mesh shared by both sides under one measure is then solved once
+        source_basis = store.basis(source, k_source, spec, "source")
+        target_basis = store.basis(target, k + (operator == "conformal"), spec, "target")
+        return cls(
+            source,
+            target,
+            t,
+            source_basis,
+            target_basis,
+            k=k,
+            operator=operator,
+            spec=spec,
+            correspondence=correspondence,
+            store=store,
+            default_source=default_source,
             _checked=True,
         )
 
@@ -352,7 +439,7 @@ class MapAnalysis:
         """
         if self.operator != "area":
             raise ValueError("reconstruct_map needs the area operator (the functional map's own SVD)")
-        r = self.k if r is None else self._check_r(r)
+        r = self.k if r is None else self.checked_rank(r)
         phi_n = self.target_basis.eigenvectors[:, : self.k]
         phi_m = self.source_basis.eigenvectors
         if vertices is not None:
@@ -374,19 +461,73 @@ class MapAnalysis:
             raise ValueError(f"basis must be 'singular' or 'laplace', got {basis!r}")
         return spectral_to_pointwise(source_emb, target_emb)
 
+    def reconstruction_error(
+        self,
+        ranks: Sequence[int] | None = None,
+        *,
+        basis: str | Sequence[str] = "singular",
+        units: str = "edges",
+        n_samples: int | None = 2000,
+        seed: int = 0,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Mean geodesic error of the map rebuilt from its rank-r summary (paper §4.5, Fig. 7).
+
+        Parameters
+        ----------
+        ranks : sequence of int, optional
+            Ranks r to evaluate; default those of ``DEFAULT_RANKS`` up to k, and k.
+        basis : {"singular", "laplace"} or sequence of them
+            Which r functions rebuild the map (see :meth:`reconstruct_map`).
+            With a sequence, ``errors`` gets one row per basis.
+        units : {"edges", "sqrt_area"}
+            Default: in units of the target's mean edge length, so 1 means "one
+            edge away" on average.
+        n_samples : int, optional
+            Source vertices at which the error is measured (all when fewer, or
+            ``None``); only their images are rebuilt.
+        seed : int
+            Seed of the sample.
+
+        Returns
+        -------
+        ranks : (m,) int ndarray
+        errors : (m,) ndarray, or (len(basis), m) for a sequence of bases
+            Mean error for each rank; at the rank equal to k every basis gives the
+            plain functional-map conversion.
+        """
+        source, target, t = self.pair("reconstruction_error")
+        k = self.k
+        if ranks is None:
+            ranks = [r for r in DEFAULT_RANKS if r <= k] + [k]
+        ranked = np.asarray(sorted(set(int(r) for r in ranks)))
+        bases = [basis] if isinstance(basis, str) else list(basis)
+        idx = truth_vertices(target, t, source.n_vertices, None, n_samples, seed)
+        # reconstruct_map checks each rank and basis name
+        rebuilt = [self.reconstruct_map(int(r), basis=name, vertices=idx) for name in bases for r in ranked]
+        errors = errors_at(target, rebuilt, t[idx]).mean(axis=1) / distance_unit(target, units)
+        errors = errors.reshape(len(bases), ranked.size)
+        return ranked, errors[0] if isinstance(basis, str) else errors
+
     # -- classic measures ------------------------------------------------------
     def area_distortion(self) -> np.ndarray:
         """Naive per-vertex ratio ``μ_M(x) / μ_N(T(x))`` (paper Fig. 2c), ``(n_source,)``."""
-        self._need_map("area_distortion")
+        if self.map is None:
+            raise ValueError(
+                "area_distortion needs the point-to-point map; this analysis was made from a functional map"
+            )
         return area_distortion(self.source_basis.mass, self.target_basis.mass, self.map)
 
     def orthogonality_error(self) -> float:
         """``‖CᵀC − I‖_F``: zero exactly when the map is measure preserving at this scale."""
         return orthogonality_error(self.C)
 
-    def _need_map(self, what):
+    def pair(self, what: str = "this") -> tuple[Shape, Shape, np.ndarray]:
+        """``(source, target, map)``, or one line saying that ``what`` needs them (a matrix-only analysis lacks them)."""
         if self.map is None:
             raise ValueError(f"{what} needs the point-to-point map; this analysis was made from a functional map")
+        if self.source is None or self.target is None:
+            raise ValueError(f"{what} needs both shapes; pass source= and target= to analyze_fmap")
+        return self.source, self.target, self.map
 
     def __repr__(self):
         s = self.singular_values
@@ -400,27 +541,28 @@ class MapAnalysis:
     # -- persistence -----------------------------------------------------------
     def save(self, path: str | os.PathLike) -> None:
         """Write everything to a ``.npz`` file; :meth:`load` restores it exactly."""
-        self._need_map("save")
-        if self.source is None or self.target is None:
-            raise ValueError("save needs both shapes; pass source= and target= to analyze_fmap")
+        source, target, t = self.pair("save")
         meta = {
             "format": _FORMAT,
             "k": self.k,
             "measure": list(self.measure),
+            "spec": None if self.spec is None else self.spec.to_dict(),
+            "default_source": self._default_source,
             "operator": self.operator,
-            "source_name": self.source.name,
-            "target_name": self.target.name,
+            "source_name": source.name,
+            "target_name": target.name,
             "source_solver": self.source_basis.solver,
             "target_solver": self.target_basis.solver,
         }
+        arrays: dict[str, np.ndarray] = {} if self.spec is None else self.spec.arrays()
         np.savez(
             path,
             meta=np.array(json.dumps(meta)),
-            source_vertices=self.source.vertices,
-            source_faces=self.source.faces,
-            target_vertices=self.target.vertices,
-            target_faces=self.target.faces,
-            map=self.map,
+            source_vertices=source.vertices,
+            source_faces=source.faces,
+            target_vertices=target.vertices,
+            target_faces=target.faces,
+            map=t,
             source_eigenvalues=self.source_basis.eigenvalues,
             source_eigenvectors=self.source_basis.eigenvectors,
             source_mass=self.source_basis.mass,
@@ -431,6 +573,7 @@ class MapAnalysis:
             U=self.U,
             singular_values=self.singular_values,
             V=self.V,
+            **{f"spec_{name}": values for name, values in arrays.items()},  # type: ignore[arg-type]
         )
 
     @classmethod
@@ -447,6 +590,15 @@ class MapAnalysis:
         target = Shape(a["target_vertices"], a["target_faces"], name=meta["target_name"])
         sb = LaplaceBasis(a["source_eigenvalues"], a["source_eigenvectors"], a["source_mass"], meta["source_solver"])
         tb = LaplaceBasis(a["target_eigenvalues"], a["target_eigenvectors"], a["target_mass"], meta["target_solver"])
+        spec = None
+        store = None
+        if meta.get("spec") is not None:
+            arrays = {name[len("spec_") :]: a[name] for name in a if name.startswith("spec_")}
+            spec = SpectralSpec.from_dict(meta["spec"], arrays)
+            # the saved bases serve with_options as if just solved
+            store = BasisStore()
+            store.add(source, spec, sb, "source")
+            store.add(target, spec, tb, "target")
         return cls(
             source,
             target,
@@ -456,105 +608,12 @@ class MapAnalysis:
             k=meta["k"],
             measure=tuple(meta["measure"]),
             operator=meta.get("operator", "area"),
+            spec=spec,
+            store=store,
+            default_source=meta.get("default_source", False),
             _svd=(a["U"], a["singular_values"], a["V"]),
             _C_full=a["C_full"],
         )
-
-
-def analyze_map(
-    source: ShapeLike,
-    target: ShapeLike,
-    t: ArrayLike,
-    k: int = 30,
-    *,
-    k_source: int | None = None,
-    measure: MeasureLike = "area",
-    operator: str = "area",
-    direction: str = "forward",
-    normalize: bool = True,
-    hks_time: float = DEFAULT_HKS_TIME,
-    solver: str = "auto",
-    cache: bool = True,
-    progress: bool | None = None,
-) -> MapAnalysis:
-    """Analyse a point-to-point map ``T: M → N`` (paper Algorithm 1).
-
-    Parameters
-    ----------
-    source, target : Shape, mesh object, (vertices, faces) or path
-        M and N.
-    t : (n_source,) array_like of int
-        ``t[x]`` is the vertex of N that vertex x of M maps to.
-    k : int
-        The scale: basis size on N (default 30). Small k gives global regions,
-        large k localised ones.
-    k_source : int, optional
-        Basis size on M, default :func:`default_k_source`: ``max(10 k, 100)``
-        capped by the mesh size.
-    measure : str, array or tuple
-        A name from :data:`mapwidget.measures.MEASURES` (``"area"``, the
-        default, ``"barycentric"``, ``"hks"``) or a positive per-vertex array;
-        a tuple ``(source_measure, target_measure)`` gives different measures
-        on the two shapes.
-    operator : {"area", "conformal"}
-        ``"area"`` (default): the paper's analysis of ``C``, singular values
-        compare L² norms under the measure. ``"conformal"``: the conformal shape
-        difference of Rustamov et al. 2013, singular values compare Dirichlet
-        energies, so its leading functions mark where the map distorts angles
-        (a conformal map scores 1 everywhere however it changes area). See
-        :data:`OPERATORS`.
-    direction : {"forward", "backward"}
-        Which way ``t`` goes; see :data:`DIRECTIONS`. ``"backward"``: ``t`` has
-        one entry per *target* vertex holding a source vertex (pyFM's
-        ``p2p_21`` for ``FunctionalMapping(source, target)``). The analysis is
-        then of that map, so ``analysis.source`` is the given target: the
-        method analyses a map in the direction it pulls functions back.
-    normalize : bool
-        Scale each measure to total mass 1 (default).
-    hks_time : float
-        Diffusion time of the ``"hks"`` measure, for shapes scaled to unit area.
-    solver : {"auto", "dense", "eigsh", "slicing"}
-        The eigensolver; see the table in :mod:`mapwidget.solvers`.
-    cache : bool
-        Use the on-disk basis cache.
-    progress : bool, optional
-        Show progress bars; default from ``MAPWIDGET_PROGRESS``.
-
-    Returns
-    -------
-    MapAnalysis
-    """
-    source = as_shape(source, "source")
-    target = as_shape(target, "target")
-    source, target, t = oriented(source, target, t, direction)
-    if operator not in OPERATORS:
-        raise ValueError(f"operator must be one of {sorted(OPERATORS)}, got {operator!r}")
-    k = _check_k(k, target, extra=int(operator == "conformal"))
-    k_source = max(k, default_k_source(k, source.n_vertices)) if k_source is None else int(k_source)
-    sb, tb = compute_bases(
-        source,
-        target,
-        k + (operator == "conformal"),
-        k_source,
-        measure,
-        normalize=normalize,
-        hks_time=hks_time,
-        solver=solver,
-        cache=cache,
-        progress=progress,
-    )
-    ms, mt = _split_measure(measure)
-    return MapAnalysis(
-        source,
-        target,
-        t,
-        sb,
-        tb,
-        k=k,
-        measure=(_measure_label(ms), _measure_label(mt)),
-        operator=operator,
-        _checked=True,
-    )
 
 
 #: The ``convention`` values of :func:`analyze_fmap`: what a given matrix C means.
@@ -619,31 +678,31 @@ def analyze_fmap(
     """
     if convention not in CONVENTIONS:
         raise ValueError(f"convention must be one of {sorted(CONVENTIONS)}, got {convention!r}")
-    C = np.asarray(C, dtype=np.float64)
-    if C.ndim != 2:
-        raise ValueError(f"C must be a 2-D matrix, got shape {C.shape}")
+    matrix = np.asarray(C, dtype=np.float64)
+    if matrix.ndim != 2:
+        raise ValueError(f"C must be a 2-D matrix, got shape {matrix.shape}")
     first = as_basis(source_basis, "source_basis")
     second = as_basis(target_basis, "target_basis")
     if convention == "pyfm":  # FM_12 pulls back along shape 2 -> shape 1
         first, second = second, first
         source, target = target, source
     need = (first.k, second.k)
-    if C.shape[0] > need[0] or C.shape[1] > need[1]:
+    if matrix.shape[0] > need[0] or matrix.shape[1] > need[1]:
         named = (
             f"(source_basis.k, target_basis.k) = ({need[0]}, {need[1]})"
             if convention == "pullback"
             else f"(target_basis.k, source_basis.k) = ({need[0]}, {need[1]})"
         )
         hint = ""
-        if C.shape[::-1][0] <= need[0] and C.shape[::-1][1] <= need[1] and C.shape[0] != C.shape[1]:
+        if matrix.shape[::-1][0] <= need[0] and matrix.shape[::-1][1] <= need[1] and matrix.shape[0] != matrix.shape[1]:
             other = "pyfm" if convention == "pullback" else "pullback"
             hint = f"; its transpose fits: is it in the {other!r} convention?"
         raise ValueError(
-            f"C has shape {C.shape}, but in the {convention!r} convention it must be at most {named}{hint}"
+            f"C has shape {matrix.shape}, but in the {convention!r} convention it must be at most {named}{hint}"
         )
-    first, second = first.truncate(C.shape[0]), second.truncate(C.shape[1])
+    first, second = first.truncate(matrix.shape[0]), second.truncate(matrix.shape[1])
     if normalize:
-        C = C * np.sqrt(second.mass.sum() / first.mass.sum())
+        matrix = matrix * np.sqrt(second.mass.sum() / first.mass.sum())
         first = LaplaceBasis(
             first.eigenvalues,
             first.eigenvectors * np.sqrt(first.mass.sum()),
@@ -656,127 +715,16 @@ def analyze_fmap(
             second.mass / second.mass.sum(),
             second.solver,
         )
-    k = C.shape[1] - (operator == "conformal") if k is None else _check_k(k, second, extra=int(operator == "conformal"))
-    return MapAnalysis(source, target, None, first, second, k=k, operator=operator, _C_full=C)
-
-
-#: The ``direction`` values of :func:`analyze_map` and :func:`mapwidget.compare_maps`.
-DIRECTIONS = {
-    "forward": "t has one entry per source vertex, a target vertex: T maps source -> target (mapwidget's convention)",
-    "backward": "t has one entry per target vertex, a source vertex: T maps target -> source (pyFM's p2p_21); "
-    "the analysis is of that map, with source and target swapped",
-}
-
-
-def oriented(source: Shape, target: Shape, t: ArrayLike, direction: str) -> tuple[Shape, Shape, np.ndarray]:
-    """``(source, target, t)`` of the map in the direction it pulls functions back, validated.
-
-    A map whose length fits neither shape gets one error naming both counts;
-    one that fits only the other direction is told to pass ``direction``.
-    """
-    if direction not in DIRECTIONS:
-        raise ValueError(f"direction must be one of {sorted(DIRECTIONS)}, got {direction!r}")
-    n = np.asarray(t).size
-    if n not in (source.n_vertices, target.n_vertices):
-        raise ValueError(
-            f"map has {n} entries but the source shape has {source.n_vertices} vertices and the target "
-            f"{target.n_vertices}: it fits neither direction (a map has one entry per vertex of the shape it starts on)"
-        )
-    if direction == "backward":
-        if n != target.n_vertices:
-            raise ValueError(
-                f"direction='backward' needs one entry per target vertex ({target.n_vertices}), but the map has "
-                f"{n}, as many as the source has vertices: it goes source -> target; use direction='forward'"
-            )
-        return target, source, check_map(t, target.n_vertices, source.n_vertices, name="map (target -> source)")
-    if n != source.n_vertices:
-        raise ValueError(
-            f"map has {n} entries but the source shape has {source.n_vertices} vertices; it has one entry per "
-            f"target vertex ({target.n_vertices}): if it maps target -> source (like pyFM's p2p_21), "
-            "pass direction='backward'"
-        )
-    return source, target, check_map(t, source.n_vertices, target.n_vertices)
-
-
-def _check_k(k, target, extra=0):
-    k = int(k)
-    if k < 1:
-        raise ValueError(f"k must be a positive integer, got {k}")
-    if k + extra >= target.n_vertices:
-        raise ValueError(
-            f"k={k} but the target has only {target.n_vertices} vertices; use k <= {target.n_vertices - 1 - extra}"
-        )
-    return k
+    k = (
+        matrix.shape[1] - (operator == "conformal")
+        if k is None
+        else checked_k(k, second, extra=int(operator == "conformal"))
+    )
+    return MapAnalysis(source, target, None, first, second, k=k, operator=operator, _C_full=matrix)
 
 
 #: Ranks at which :func:`reconstruction_error` measures by default (those <= k, and k).
 DEFAULT_RANKS = (1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30, 40, 50, 75, 100, 125, 150, 175, 200, 250, 300)
-
-
-def reconstruction_error(
-    source: ShapeLike,
-    target: ShapeLike,
-    t: ArrayLike,
-    k: int = 200,
-    *,
-    ranks: Sequence[int] | None = None,
-    k_source: int | None = None,
-    basis: str | Sequence[str] = "singular",
-    units: str = "edges",
-    n_samples: int | None = 2000,
-    seed: int = 0,
-    **analysis_options,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Mean geodesic error of the map rebuilt from its rank-r summary (paper §4.5, Fig. 7).
-
-    Parameters
-    ----------
-    source, target : Shape-like
-    t : (n_source,) int ndarray
-    k : int
-        Scale of the functional map (paper: 200).
-    ranks : sequence of int, optional
-        Ranks r to evaluate; default those of ``DEFAULT_RANKS`` up to k, and k.
-    k_source : int, optional
-        Basis size on the source, default as in :func:`analyze_map`
-        (``max(10 k, 100)`` capped by the mesh size). With ``k_source = k``
-        (the paper's square setting) every function of M's first k that N's
-        first k cannot represent enters the rebuild, and the error grows near
-        ``r = k``.
-    basis : {"singular", "laplace"} or sequence of them
-        Which r functions rebuild the map (see :meth:`MapAnalysis.reconstruct_map`).
-        With a sequence, ``errors`` gets one row per basis.
-    units : {"edges", "sqrt_area"}
-        Default: in units of the target's mean edge length, so 1 means "one
-        edge away" on average.
-    n_samples : int, optional
-        Source vertices at which the error is measured (all when fewer, or
-        ``None``); only their images are rebuilt.
-    seed : int
-        Seed of the sample.
-    **analysis_options
-        ``measure``, ``normalize``, ``hks_time``, ``solver``, ``cache``,
-        ``progress``, as in :func:`analyze_map`.
-
-    Returns
-    -------
-    ranks : (m,) int ndarray
-    errors : (m,) ndarray, or (len(basis), m) for a sequence of bases
-        Mean error for each rank; at the rank equal to k every basis gives the
-        plain functional-map conversion.
-    """
-    analysis = analyze_map(source, target, t, k=k, k_source=k_source, **analysis_options)
-    k = analysis.k
-    if ranks is None:
-        ranks = [r for r in DEFAULT_RANKS if r <= k] + [k]
-    ranks = np.asarray(sorted(set(int(r) for r in ranks)))
-    bases = [basis] if isinstance(basis, str) else list(basis)
-    idx = truth_vertices(analysis.target, analysis.map, analysis.source.n_vertices, None, n_samples, seed)
-    # reconstruct_map checks each rank and basis name
-    rebuilt = [analysis.reconstruct_map(int(r), basis=name, vertices=idx) for name in bases for r in ranks]
-    errors = errors_at(analysis.target, rebuilt, analysis.map[idx]).mean(axis=1) / distance_unit(analysis.target, units)
-    errors = errors.reshape(len(bases), ranks.size)
-    return ranks, errors[0] if isinstance(basis, str) else errors
 
 
 class CollectionAnalysis:
@@ -810,7 +758,7 @@ class CollectionAnalysis:
         self.k = first.k
         self.target_basis = first.target_basis
         self.sources = [a.source for a in self.analyses]
-        self.maps = [a.map for a in self.analyses]
+        self.maps: list[np.ndarray] = [a.pair("a collection")[2] for a in self.analyses]
         stacked = np.vstack([a.C for a in self.analyses]) / np.sqrt(len(self.analyses))
         _, s, Vt = np.linalg.svd(stacked, full_matrices=False)
         V = Vt.T
@@ -839,61 +787,3 @@ class CollectionAnalysis:
     def __repr__(self):
         s = self.singular_values
         return f"CollectionAnalysis({self.n_maps} maps -> {self.target.name or 'target'}, k={self.k}, s in [{s[-1]:.3g}, {s[0]:.3g}])"
-
-
-def analyze_collection(
-    sources: Sequence[ShapeLike],
-    target: ShapeLike,
-    maps: Sequence[ArrayLike],
-    k: int = 30,
-    *,
-    k_source: int | None = None,
-    measure: MeasureLike = "area",
-    normalize: bool = True,
-    hks_time: float = DEFAULT_HKS_TIME,
-    solver: str = "auto",
-    cache: bool = True,
-    progress: bool | None = None,
-    n_jobs: int | None = None,
-) -> CollectionAnalysis:
-    """Analyse a collection of maps ``T_i: S_i → target`` jointly (paper §5.1).
-
-    Parameters
-    ----------
-    sources : sequence of Shape-like
-    target : Shape-like
-    maps : sequence of (n_source_i,) int arrays
-    k, k_source, measure, normalize, hks_time, solver, cache, progress
-        As in :func:`analyze_map`; one target basis serves every map.
-    n_jobs : int, optional
-        Source bases are computed in parallel with joblib; ``None`` is one job
-        unless a ``joblib.parallel_config`` says otherwise (e.g. a Dask backend).
-
-    Returns
-    -------
-    CollectionAnalysis
-    """
-    sources = [as_shape(s, f"source {i}") for i, s in enumerate(sources)]
-    target = as_shape(target, "target")
-    maps = list(maps)
-    if len(maps) != len(sources):
-        raise ValueError(f"{len(sources)} sources but {len(maps)} maps; give one map per source")
-    if not sources:
-        raise ValueError("a collection needs at least one (source, map) pair")
-    maps = [
-        check_map(t, s.n_vertices, target.n_vertices, name=f"map {i}") for i, (s, t) in enumerate(zip(sources, maps))
-    ]
-    k = _check_k(k, target)
-    ms, mt = _split_measure(measure)
-    opts = dict(normalize=normalize, hks_time=hks_time, solver=solver, cache=cache, progress=progress)
-    tb = laplace_basis(target, k, mt, **opts)
-    ks = [max(k, default_k_source(k, s.n_vertices)) if k_source is None else int(k_source) for s in sources]
-    calls = [(s, kk, ms) for s, kk in zip(sources, ks)]
-    # parallel workers draw no bars of their own (see parallel_calls): this one counts the shapes
-    with progress_bar(len(calls), "eigenbases of the sources", progress, unit="shape") as bar:
-        bases = parallel_calls(partial(laplace_basis, **opts), calls, n_jobs, on_result=lambda: bar.update(1))
-    labels = (_measure_label(ms), _measure_label(mt))
-    analyses = [
-        MapAnalysis(s, target, t, b, tb, k=k, measure=labels, _checked=True) for s, t, b in zip(sources, maps, bases)
-    ]
-    return CollectionAnalysis(analyses)

@@ -7,7 +7,8 @@ trusted. Writes go to a temporary file in the same folder and are renamed into
 place, so two processes writing one entry cannot leave a torn file.
 
 The folder is ``$MAPWIDGET_CACHE`` if set, else ``$XDG_CACHE_HOME/mapwidget``
-(``~/.cache/mapwidget``). ``MAPWIDGET_CACHE=off`` disables the cache.
+(``~/.cache/mapwidget``). ``MAPWIDGET_CACHE=off`` disables the cache, and so
+does ``mapwidget.config_context(cache=False)`` (:mod:`mapwidget.config`).
 """
 
 from __future__ import annotations
@@ -20,24 +21,18 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["cache_dir", "make_key", "load", "load_at_least", "store", "CacheWarning", "clear"]
+from .config import cache_folder
 
-_OFF = {"off", "0", "false", "no", "none", ""}
+__all__ = ["cache_dir", "make_key", "load", "load_at_least", "store", "CacheWarning", "clear"]
 
 
 class CacheWarning(UserWarning):
     """A cache entry was unreadable or corrupt and has been recomputed."""
 
 
-def cache_dir():
-    """The cache folder as a Path, or None when caching is switched off."""
-    value = os.environ.get("MAPWIDGET_CACHE")
-    if value is not None:
-        if value.strip().lower() in _OFF:
-            return None
-        return Path(value).expanduser()
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "mapwidget"
+def cache_dir() -> Path | None:
+    """The cache folder as a Path, or None when caching is switched off (see :mod:`mapwidget.config`)."""
+    return cache_folder()
 
 
 def make_key(*parts) -> str:

@@ -9,10 +9,7 @@ cannot be imported.
 from __future__ import annotations
 
 import argparse
-import base64
 import csv
-import html
-import io
 import os
 import re
 import sys
@@ -21,8 +18,8 @@ import warnings
 import numpy as np
 
 from . import datasets
-from .analysis import analyze_map
-from .diagnosis import diagnose_map, region_summary
+from .correspondence import analyze_map, diagnose_map
+from .diagnosis import region_summary
 from .evaluation import ROW_FIELDS, evaluate, rank_correlation, read_pairs
 from .io import load_map, load_shape, map_from_vts
 from .measures import MEASURES
@@ -185,30 +182,6 @@ def _check_report_path(path):
     _check_figure_path(os.path.splitext(path)[0] + ".png")
 
 
-def _html_report(path, diagnosis, lines, png_bytes):
-    title = html.escape(diagnosis.summary())
-    rows = "".join(
-        f"<tr><td>{i + 1}</td><td>{100 * r.area_fraction:.1f}%</td><td>{r.vertices.size}</td>"
-        f"<td>{r.mean_score:.2f}</td><td>{html.escape(r.dominant)}</td><td>{r.image.size}</td>"
-        f"<td>#{r.indicator + 1} (s = {r.singular_value:.2f})</td></tr>"
-        for i, r in enumerate(diagnosis.regions)
-    )
-    text = html.escape("\n".join(lines))
-    image = base64.b64encode(png_bytes).decode("ascii")
-    page = f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>mapwidget diagnosis</title>
-<style>body{{font-family:sans-serif;margin:2em;max-width:1400px}}table{{border-collapse:collapse}}
-td,th{{border:1px solid #ccc;padding:2px 8px;text-align:right}}img{{max-width:100%}}</style></head>
-<body><h1>Map diagnosis</h1><p>{title}</p>
-<img alt="diagnosis figure" src="data:image/png;base64,{image}">
-<h2>Problem regions</h2><table><tr><th>region</th><th>area of M</th><th>vertices</th><th>mean score</th>
-<th>dominant signal</th><th>image vertices on N</th><th>indicator</th></tr>{rows}</table>
-<h2>Report</h2><pre>{text}</pre></body></html>
-"""
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(page)
-
-
 def _diagnose(args):
     if args.output:
         _check_report_path(args.output)
@@ -254,6 +227,7 @@ def _diagnose(args):
         import matplotlib
 
         matplotlib.use("Agg")
+        from .viz.report import write_diagnosis_report
         from .viz.static import plot_diagnosis
 
         # the error curve above holds the true errors: the figure does not recompute them
@@ -262,9 +236,7 @@ def _diagnose(args):
         if args.output.lower().endswith(".png"):
             fig.savefig(args.output, dpi=110, bbox_inches="tight")
         else:
-            buf = io.BytesIO()
-            fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-            _html_report(args.output, d, lines, buf.getvalue())
+            write_diagnosis_report(args.output, d, lines, fig)
         print(f"report written to {args.output}")
     return 0
 

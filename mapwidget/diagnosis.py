@@ -59,22 +59,24 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy.sparse.csgraph import connected_components, dijkstra
 
 from . import cache as _cache
-from .analysis import MapAnalysis, analyze_map
+from .analysis import MapAnalysis
+from .config import config_context
 from .geometry import vertex_normals
 from .io import ShapeLike, as_shape
-from .measures import MeasureLike
 from .nearest import nearest_neighbors
 from .shape import Shape, check_map
-from .spectrum import hks
+from .spec import SpectralSpec
+from .spectrum import hks_of
 
 __all__ = [
-    "diagnose_map",
+    "diagnose",
     "MapDiagnosis",
     "Region",
     "region_summary",
@@ -135,17 +137,22 @@ def _farthest_points(shape: Shape, m: int) -> np.ndarray:
     return np.array(chosen, dtype=np.int64)
 
 
-def _anchors(shape: Shape, m: int, use_cache: bool):
-    """Anchor vertices and their distance rows ``(m, n_vertices)`` in √area units (cached)."""
+def _anchors(shape: Shape, m: int):
+    """Anchor vertices and their distance rows ``(m, n_vertices)`` in √area units (cached on disk)."""
     key = _cache.make_key("anchors", _ANCHOR_VERSION, shape.fingerprint, m)
-    stored = _cache.load(key) if use_cache else None
+    stored = _cache.load(key)
     if stored is not None:
         return stored["anchors"], stored["distances"]
     anchors = _farthest_points(shape, m)
     distances = dijkstra(shape.graph, directed=False, indices=anchors) / np.sqrt(shape.area)
-    if use_cache:
-        _cache.store(key, {"anchors": anchors, "distances": distances})
+    _cache.store(key, {"anchors": anchors, "distances": distances})
     return anchors, distances
+
+
+def _checked_pair(source: ShapeLike, target: ShapeLike, t: ArrayLike) -> tuple[Shape, Shape, np.ndarray]:
+    source = as_shape(source, "source")
+    target = as_shape(target, "target")
+    return source, target, check_map(t, source.n_vertices, target.n_vertices, warn_coverage=False)
 
 
 def anchor_distortion(
@@ -155,7 +162,6 @@ def anchor_distortion(
     *,
     n_anchors: int = N_ANCHORS,
     window: float = ANCHOR_WINDOW,
-    cache: bool = True,
 ) -> np.ndarray:
     """Local metric distortion of a map, per source vertex.
 
@@ -168,18 +174,19 @@ def anchor_distortion(
     e_a being its own first-pass value.
 
     Only graph Dijkstra from the anchors and their images is run: ``2 n_anchors``
-    single-source solves, no dense distance matrix. The source side is cached.
+    single-source solves, no dense distance matrix. The source side is cached on disk.
 
     Returns
     -------
     (n_source,) ndarray
         In units of √area; 0 for an isometry.
     """
-    source = as_shape(source, "source")
-    target = as_shape(target, "target")
-    t = check_map(t, source.n_vertices, target.n_vertices, warn_coverage=False)
+    return _anchor_distortion(*_checked_pair(source, target, t), n_anchors, window)
+
+
+def _anchor_distortion(source, target, t, n_anchors=N_ANCHORS, window=ANCHOR_WINDOW):
     m = int(min(n_anchors, source.n_vertices))
-    anchors, dm = _anchors(source, m, cache)
+    anchors, dm = _anchors(source, m)
     images, inverse = np.unique(t[anchors], return_inverse=True)
     dn = (dijkstra(target.graph, directed=False, indices=images) / np.sqrt(target.area))[inverse][:, t]
     gap = np.abs(dn - dm)
@@ -211,9 +218,10 @@ def triangle_orientation(source: ShapeLike, target: ShapeLike, t: ArrayLike) -> 
     valid : (n_faces,) bool ndarray
         False where the image is degenerate (two corners on one vertex).
     """
-    source = as_shape(source, "source")
-    target = as_shape(target, "target")
-    t = check_map(t, source.n_vertices, target.n_vertices, warn_coverage=False)
+    return _triangle_orientation(*_checked_pair(source, target, t))
+
+
+def _triangle_orientation(source, target, t):
     image = t[source.faces]
     v = target.vertices
     normal = np.cross(v[image[:, 1]] - v[image[:, 0]], v[image[:, 2]] - v[image[:, 0]])
@@ -223,20 +231,24 @@ def triangle_orientation(source: ShapeLike, target: ShapeLike, t: ArrayLike) -> 
 
 
 def descriptor_mismatch(
-    source: ShapeLike, target: ShapeLike, t: ArrayLike, *, times=DESCRIPTOR_TIMES, cache: bool = True
+    source: ShapeLike, target: ShapeLike, t: ArrayLike, *, times=DESCRIPTOR_TIMES, spec: SpectralSpec | None = None
 ) -> np.ndarray:
     """``|z(log h_M)(x) − z(log h_N)(T(x))|`` averaged over ``times``, per source vertex (unsmoothed).
 
-    h is the heat kernel signature at each time, z its standardisation over the
+    h is the heat kernel signature at each time (from the area basis of
+    ``spec``'s solver, default ``"auto"``), z its standardisation over the
     shape (mean 0, standard deviation 1), which makes shapes of different size
     and proportions comparable.
     """
-    source = as_shape(source, "source")
-    target = as_shape(target, "target")
-    t = check_map(t, source.n_vertices, target.n_vertices, warn_coverage=False)
+    return _descriptor_mismatch(*_checked_pair(source, target, t), times, spec)
+
+
+def _descriptor_mismatch(source, target, t, times=DESCRIPTOR_TIMES, spec=None):
+    area = SpectralSpec() if spec is None else spec.area()
 
     def z(shape, time):
-        h = np.log(np.maximum(hks(shape, time, cache=cache, progress=False), 1e-300))
+        with config_context(progress=False):
+            h = np.log(np.maximum(hks_of(shape, time, area), 1e-300))
         sd = h.std()
         return (h - h.mean()) / (sd if sd > 0 else 1.0)
 
@@ -304,7 +316,7 @@ class Region:
 
 @dataclass(frozen=True)
 class MapDiagnosis:
-    """Result of :func:`diagnose_map`.
+    """Result of :func:`mapwidget.diagnose_map` and :meth:`mapwidget.Correspondence.diagnose`.
 
     Attributes
     ----------
@@ -325,6 +337,10 @@ class MapDiagnosis:
         The same fraction for the reverse map, when one was given.
     analysis : MapAnalysis
         The indicator analysis the ``indicators`` component came from.
+    region_labels : (n_source,) int ndarray
+        The region of each source vertex, -1 outside every region.
+    correspondence : Correspondence or None
+        The correspondence the diagnosis is of (as its analysis').
     """
 
     source: Shape
@@ -337,7 +353,13 @@ class MapDiagnosis:
     flipped: bool
     analysis: MapAnalysis
     reverse_orientation: float | None = None
-    region_labels: np.ndarray = field(default=None, repr=False)
+    region_labels: np.ndarray | None = field(default=None, repr=False)
+    correspondence: Any = field(default=None, repr=False, compare=False)
+
+    @property
+    def spec(self) -> SpectralSpec | None:
+        """The spectral spec of the indicator analysis."""
+        return self.analysis.spec
 
     def summary(self) -> str:
         """One line: score, regions, orientation verdict."""
@@ -474,61 +496,39 @@ def _regions(source, target, t, score, components, analysis, mass):
     return found, labels
 
 
-def diagnose_map(
-    source: ShapeLike,
-    target: ShapeLike,
-    t: ArrayLike,
-    *,
-    reverse: ArrayLike | None = None,
-    k: int = 30,
-    measure: MeasureLike = "area",
-    analysis: MapAnalysis | None = None,
-    cache: bool = True,
-    progress: bool | None = None,
-) -> MapDiagnosis:
-    """Score where a map ``T: M → N`` is likely wrong, without ground truth.
+def diagnose(analysis: MapAnalysis, *, reverse: ArrayLike | None = None, correspondence: Any = None) -> MapDiagnosis:
+    """Score where the map of ``analysis`` is likely wrong, without ground truth.
+
+    :func:`mapwidget.diagnose_map` and :meth:`mapwidget.Correspondence.diagnose`
+    call this; the map is the analysis' own, already checked.
 
     Parameters
     ----------
-    source, target : Shape, mesh object, (vertices, faces) or path
-        M and N.
-    t : (n_source,) array_like of int
-        The map M → N.
+    analysis : MapAnalysis
+        An analysis of a point map between two shapes; its indicators make the
+        ``indicators`` component, and its spec's solver the HKS of the
+        ``descriptor`` component.
     reverse : (n_target,) array_like of int, optional
         A map N → M (e.g. the same method run the other way); adds the
         ``round_trip`` component and ``reverse_orientation``.
-    k : int
-        Scale of the indicator component (default 30).
-    measure : str, array or tuple
-        Measure of the indicator component, as in :func:`mapwidget.analyze_map`.
-    analysis : MapAnalysis, optional
-        Reuse an analysis of this map instead of computing one (its ``k`` and
-        measure are then used).
-    cache : bool
-        Use the on-disk cache for bases, signatures and anchor distances.
-    progress : bool, optional
-        Progress bars for the basis solves.
+    correspondence : Correspondence, optional
+        Kept in the result (default the analysis' own).
 
     Returns
     -------
     MapDiagnosis
     """
-    source = as_shape(source, "source")
-    target = as_shape(target, "target")
-    # analyze_map checks the map again and warns about its coverage; warn once
-    t = check_map(t, source.n_vertices, target.n_vertices, warn_coverage=analysis is not None)
+    if analysis.map is None or analysis.source is None or analysis.target is None:
+        raise ValueError("a diagnosis needs the shapes and the point map (an analysis from analyze_map)")
+    source, target, t = analysis.source, analysis.target, analysis.map
     rev = _check_reverse(reverse, source, target)
-    if analysis is None:
-        analysis = analyze_map(source, target, t, k=k, measure=measure, cache=cache, progress=progress)
-    elif analysis.map.shape != t.shape or np.any(analysis.map != t):
-        raise ValueError("analysis was made for another map; pass the analysis of t, or none")
     ls2 = np.log(np.maximum(analysis.singular_values, 1e-12)) ** 2
     components = {
-        "distortion": anchor_distortion(source, target, t, cache=cache),
+        "distortion": _anchor_distortion(source, target, t),
         "indicators": (analysis.source_functions**2) @ ls2,
-        "descriptor": _neighbour_average(source, descriptor_mismatch(source, target, t, cache=cache)),
+        "descriptor": _neighbour_average(source, _descriptor_mismatch(source, target, t, spec=analysis.spec)),
     }
-    reversed_, valid = triangle_orientation(source, target, t)
+    reversed_, valid = _triangle_orientation(source, target, t)
     per_vertex = np.bincount(source.faces.ravel(), np.repeat(reversed_, 3), source.n_vertices)
     counted = np.bincount(source.faces.ravel(), np.repeat(valid, 3), source.n_vertices)
     components["flips"] = _neighbour_average(source, per_vertex / np.maximum(counted, 1))
@@ -539,7 +539,7 @@ def diagnose_map(
         components["round_trip"] = np.linalg.norm(source.vertices - source.vertices[back], axis=1) / np.sqrt(
             source.area
         )
-        r_rev, v_rev = triangle_orientation(target, source, rev)
+        r_rev, v_rev = _triangle_orientation(target, source, rev)
         reverse_orientation = float(r_rev.sum() / max(v_rev.sum(), 1))
     scored = [name for name in SCORE_TERMS if name in components]
     weight = sum(SCORE_TERMS[n][0] for n in scored)
@@ -559,6 +559,7 @@ def diagnose_map(
         analysis=analysis,
         reverse_orientation=reverse_orientation,
         region_labels=labels,
+        correspondence=analysis.correspondence if correspondence is None else correspondence,
     )
 
 

@@ -25,11 +25,14 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .analysis import MapAnalysis
-from .diagnosis import MapDiagnosis, diagnose_map
+from .config import overriding
+from .correspondence import Correspondence
+from .diagnosis import MapDiagnosis
 from .io import ShapeLike, as_shape, load_map, load_shape, map_from_vts
-from .metrics import ErrorCurve, coverage, error_curve, orthogonality_error
+from .metrics import ErrorCurve, orthogonality_error
+from .parallel import parallel_calls
 from .progress import progress_bar
-from .solvers import parallel_calls
+from .spectrum import BasisStore
 
 __all__ = ["compare_maps", "evaluate", "read_pairs", "save_npz", "ROW_FIELDS", "PAIR_COLUMNS", "rank_correlation"]
 
@@ -68,16 +71,21 @@ def map_row(
     mask: ArrayLike | None = None,
     *,
     k: int = 30,
-    cache: bool = True,
+    store: BasisStore | None = None,
 ) -> tuple[dict, MapAnalysis, MapDiagnosis, ErrorCurve | None]:
-    """The row fields of one map, with the analysis, diagnosis and error curve (or None) they came from."""
-    d = diagnose_map(source, target, t, k=k, cache=cache, progress=False)
+    """The row fields of one map, with the analysis, diagnosis and error curve (or None) they came from.
+
+    ``store`` shares solved bases between the rows of one pair.
+    """
+    pair = Correspondence(source, target, t, store=store)
+    with overriding(progress=False):
+        d = pair.diagnose(k)
     a = d.analysis
     row = {
         "s_max": float(a.singular_values[0]),
         "s_min": float(a.singular_values[-1]),
         "orthogonality": orthogonality_error(a.C),
-        "coverage": coverage(d.map, d.target),
+        "coverage": pair.coverage(),
         "median_score": float(np.median(d.score)),
         "problem_area": d.problem_area,
         "n_regions": len(d.regions),
@@ -88,7 +96,7 @@ def map_row(
     }
     curve = None
     if t_true is not None:
-        curve = error_curve(d.target, d.map, t_true, mask=mask)
+        curve = pair.error_curve(t_true, mask=mask)
         row["mean_error"] = curve.mean_error
         row["curve_auc"] = curve.auc
     return row, a, d, curve
@@ -128,12 +136,14 @@ def compare_maps(
     if not maps:
         raise ValueError("compare_maps needs at least one {name: map} entry")
     rows = []
-    for name, t in maps.items():
-        try:
-            row = map_row(source, target, t, t_true, mask, k=k, cache=cache)[0]
-        except ValueError as exc:
-            raise ValueError(f"map {name!r}: {exc}") from None
-        rows.append({"name": str(name), **row})
+    store = BasisStore()  # the maps of one pair share its bases
+    with overriding(cache=cache):
+        for name, t in maps.items():
+            try:
+                row = map_row(source, target, t, t_true, mask, k=k, store=store)[0]
+            except ValueError as exc:
+                raise ValueError(f"map {name!r}: {exc}") from None
+            rows.append({"name": str(name), **row})
     return _table(rows)
 
 
@@ -193,7 +203,7 @@ def _pair_row(path, line, row):
     return out
 
 
-def _evaluate_one(row, k, cache):
+def _evaluate_one(row, k):
     """(summary fields, thumbnail data or None) for one pair row; failures are reported, not raised."""
     label = {
         "line": row["line"],
@@ -210,7 +220,7 @@ def _evaluate_one(row, k, cache):
         truth = mask = None
         if row["truth"] is not None:
             truth, mask = map_from_vts(row["truth"][0], row["truth"][1], source.n_vertices)
-        fields, _, d, curve = map_row(source, target, t, truth, mask, k=k, cache=cache)
+        fields, _, d, curve = map_row(source, target, t, truth, mask, k=k)
     except (ValueError, OSError) as exc:
         where = f"{row['pairs_file']}, line {row['line']}: " if "pairs_file" in row else ""
         message = where + str(exc).splitlines()[0]
@@ -254,9 +264,8 @@ def evaluate(
         a report.
     """
     rows = read_pairs(pairs) if isinstance(pairs, (str, os.PathLike)) else list(pairs)
-    bar = progress_bar(len(rows), "maps", progress, unit="map")
-    results = parallel_calls(_evaluate_one, [(row, k, cache) for row in rows], n_jobs, on_result=lambda: bar.update(1))
-    bar.close()
+    with overriding(cache=cache, progress=progress), progress_bar(len(rows), "maps", unit="map") as bar:
+        results = parallel_calls(_evaluate_one, [(row, k) for row in rows], n_jobs, on_result=lambda: bar.update(1))
     return [r for r, _ in results], [th for _, th in results]
 
 
@@ -292,8 +301,7 @@ def save_npz(path: str | os.PathLike, result: MapAnalysis | MapDiagnosis, r: int
     folder = os.path.dirname(os.path.abspath(os.fspath(path)))
     if not os.path.isdir(folder):
         raise ValueError(f"cannot write {path}: the folder {folder} does not exist")
-    out = {}
-    analysis = result
+    out: dict[str, np.ndarray] = {}
     if isinstance(result, MapDiagnosis):
         out.update(result.arrays())
         for i, region in enumerate(result.regions):
@@ -301,9 +309,11 @@ def save_npz(path: str | os.PathLike, result: MapAnalysis | MapDiagnosis, r: int
             out[f"region_{i}_image"] = region.image
         out["metadata"] = np.array(result.metadata())
         analysis = result.analysis
-    elif not isinstance(result, MapAnalysis):
+    elif isinstance(result, MapAnalysis):
+        analysis = result
+    else:
         raise TypeError(f"save_npz writes a MapAnalysis or a MapDiagnosis, got {type(result).__name__}")
-    kk = analysis.k if r is None else analysis._check_r(r)
+    kk = analysis.k if r is None else analysis.checked_rank(r)
     idx = np.unique(np.r_[np.arange(kk), np.arange(analysis.k - kk, analysis.k)])
     shown = analysis.indicators(idx)
     out["indicator_positions"] = shown.indices
@@ -312,4 +322,4 @@ def save_npz(path: str | os.PathLike, result: MapAnalysis | MapDiagnosis, r: int
     out["source_functions"] = shown.source_functions
     if analysis.map is not None:
         out["map"] = analysis.map
-    np.savez(path, **out)
+    np.savez(path, **out)  # type: ignore[arg-type]  # (numpy's stub reads any key as allow_pickle)

@@ -156,10 +156,7 @@ def stiffness(vertices: ArrayLike, faces: ArrayLike) -> sp.csr_matrix:
         rows += [i, j]
         cols += [j, i]
         vals += [-w, -w]
-    rows = np.concatenate(rows)
-    cols = np.concatenate(cols)
-    vals = np.concatenate(vals)
-    off = sp.coo_matrix((vals, (rows, cols)), shape=(n, n)).tocsr()
+    off = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)).tocsr()
     diag = -np.asarray(off.sum(axis=1)).ravel()
     W = (off + sp.diags(diag)).tocsr()
     W.sum_duplicates()

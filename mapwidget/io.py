@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 
 from .exceptions import MapWarning, MeshWarning
 from .nearest import nearest_neighbors
-from .shape import Shape, _as_index_array
+from .shape import Shape, index_array
 
 #: What every ``source``, ``target`` or ``shape`` argument accepts: a Shape, an
 #: object with ``vertices`` and ``faces`` (trimesh, pyFM), a ``(vertices, faces)``
@@ -196,7 +196,7 @@ def as_shape(obj: object, role: str = "shape") -> Shape:
     )
 
 
-def _as_path(path, what):
+def _as_path(path, what: str) -> Path:
     if path is None:
         # datasets.data_path returns None when $MAPWIDGET_DATA lacks the file
         raise TypeError(
@@ -332,7 +332,7 @@ def load_map(
         values = np.load(path, allow_pickle=False)
         if values.ndim != 1:
             raise ValueError(f"{path}: expected a 1-D array of indices, got shape {values.shape}")
-        values = _as_index_array(values, str(path), "a map file holds one integer index per source vertex")
+        values = index_array(values, str(path), "a map file holds one integer index per source vertex")
     else:
         values = _read_map_text(path, column)
     if base == 1:

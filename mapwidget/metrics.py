@@ -50,8 +50,9 @@ def area_distortion(source_mass: ArrayLike, target_mass: ArrayLike, t: ArrayLike
     -------
     (n_source,) ndarray
     """
-    t = check_map(t, len(source_mass), len(target_mass), warn_coverage=False)
-    return np.asarray(source_mass) / np.asarray(target_mass)[t]
+    source_mass, target_mass = np.asarray(source_mass), np.asarray(target_mass)
+    t = check_map(t, source_mass.size, target_mass.size, warn_coverage=False)
+    return source_mass / target_mass[t]
 
 
 def smoothed_area_distortion(shape: ShapeLike, distortion: ArrayLike, time: float | None = None) -> np.ndarray:
@@ -96,7 +97,7 @@ def coverage(t: ArrayLike, target: ShapeLike, measure: ArrayLike | None = None) 
     """
     target = as_shape(target, "target")
     mu = target.voronoi_mass if measure is None else np.asarray(measure, dtype=np.float64)
-    t = check_map(t, len(t), target.n_vertices, warn_coverage=False)
+    t = check_map(t, np.asarray(t).size, target.n_vertices, warn_coverage=False)
     hit = np.zeros(target.n_vertices, dtype=bool)
     hit[t] = True
     return float(mu[hit].sum() / mu.sum())

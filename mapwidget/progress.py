@@ -1,10 +1,11 @@
-"""Progress bars that can be switched off (``MAPWIDGET_PROGRESS=off``, or CI)."""
+"""Progress bars that can be switched off (``MAPWIDGET_PROGRESS=off``, ``config_context(progress=False)``)."""
 
 from __future__ import annotations
 
-import os
 from contextlib import contextmanager
 from contextvars import ContextVar
+
+from .config import progress_setting
 
 __all__ = ["progress_enabled", "progress_bar", "quiet_progress"]
 
@@ -26,17 +27,15 @@ def quiet_progress():
         _QUIET.reset(token)
 
 
-def progress_enabled(progress=None) -> bool:
-    """Resolve a ``progress`` argument: True/False win, None reads the environment.
+def progress_enabled(progress: bool | None = None) -> bool:
+    """Resolve a ``progress`` argument: True/False win, None reads the context, then the environment.
 
-    ``MAPWIDGET_PROGRESS=off`` (or ``0``/``false``) switches bars off everywhere.
+    ``MAPWIDGET_PROGRESS=off`` (or ``0``/``false``) switches bars off everywhere
+    (see :mod:`mapwidget.config`); inside :func:`quiet_progress` they are off whatever is asked.
     """
     if _QUIET.get():
         return False
-    if progress is not None:
-        return bool(progress)
-    value = os.environ.get("MAPWIDGET_PROGRESS", "on").strip().lower()
-    return value not in {"off", "0", "false", "no"}
+    return progress_setting(progress)
 
 
 def progress_bar(total, desc, progress=None, unit="step"):

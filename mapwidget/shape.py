@@ -21,10 +21,10 @@ from .exceptions import MapWarning, MeshWarning
 from .geometry import face_areas, mass, stiffness
 from .nearest import nearest_neighbors
 
-__all__ = ["Shape", "check_map", "SolveLayout"]
+__all__ = ["Shape", "check_map", "index_array", "SolveLayout"]
 
 
-def _as_index_array(values, what, fix):
+def index_array(values, what, fix):
     """Integer array from ints or integral floats; reject NaN and fractions."""
     arr = np.asarray(values)
     if arr.dtype == object:
@@ -93,7 +93,7 @@ class Shape:
         f = np.asarray(faces)
         if f.ndim != 2 or f.shape[0] == 0:
             raise ValueError(f"{label}: faces must have shape (n_faces, 3) with at least one face, got {f.shape}")
-        f = _as_index_array(f, f"{label}: faces", "faces are 0-based vertex indices")
+        f = index_array(f, f"{label}: faces", "faces are 0-based vertex indices")
         if f.shape[1] == 4:
             warnings.warn(
                 f"{label}: {f.shape[0]} quad faces were split into triangles",
@@ -311,7 +311,7 @@ def check_map(t: ArrayLike, n_source: int, n_target: int, name: str = "map", war
             f"{name} is empty, but the source shape has {n_source} vertices; "
             "a map needs one target index per source vertex"
         )
-    arr = _as_index_array(arr, name, "a map holds one target vertex index per source vertex")
+    arr = index_array(arr, name, "a map holds one target vertex index per source vertex")
     if arr.size != n_source:
         hint = ""
         if arr.size == n_target:

@@ -27,17 +27,12 @@ comparison. See :func:`slicing_eigenpairs`.
 
 from __future__ import annotations
 
-import os
-from contextlib import contextmanager, nullcontext
-
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
-from joblib import Parallel, delayed, effective_n_jobs
-from threadpoolctl import threadpool_limits
 
-from .progress import quiet_progress
+from .parallel import default_jobs, parallel_calls
 
 __all__ = [
     "solve_eigenproblem",
@@ -237,66 +232,6 @@ def _solve_bands(W, mass, band, sigmas, n_jobs, scale):
     calls = [(W, mass, band, s) for s in sigmas]
     out = parallel_calls(_eigsh_band, calls, 1 if len(sigmas) == 1 else n_jobs)
     return [_Band(v, x, s, b, scale) for v, x, s, b in out]
-
-
-def default_jobs():
-    return max(1, min(2, os.cpu_count() or 1))
-
-
-def blas_threads_per_job(n_jobs):
-    """BLAS threads each of ``n_jobs`` parallel workers may use: the cores shared out.
-
-    joblib caps its workers' BLAS threads by itself only when no thread count
-    is set in the environment; with ``OPENBLAS_NUM_THREADS`` (or
-    ``OMP_NUM_THREADS``) set, as on many clusters and CI machines, every
-    worker inherits it, and two workers with two threads each on two cores
-    made the slicing solver 2.4-4.7 times slower (``benchmarks/blas_threads.py``).
-    """
-    return max(1, (os.cpu_count() or 1) // max(1, int(n_jobs)))
-
-
-@contextmanager
-def limited_blas(threads):
-    """Run the block with at most ``threads`` BLAS threads (no limit for None)."""
-    if threads is None:
-        yield
-        return
-    with threadpool_limits(limits=int(threads), user_api="blas"):
-        yield
-
-
-def _call_with_blas_threads(fn, threads, args, quiet=False):
-    with limited_blas(threads), quiet_progress() if quiet else nullcontext():
-        return fn(*args)
-
-
-def parallel_calls(fn, calls, n_jobs, on_result=None):
-    """``[fn(*args) for args in calls]``, run by joblib with the cores shared out.
-
-    ``n_jobs=1`` runs the calls here, with BLAS as it is. Otherwise joblib runs
-    them (in whatever backend is configured, Dask included), each under
-    :func:`blas_threads_per_job` threads when more than one job runs at once,
-    and with progress bars off (:func:`mapwidget.progress.quiet_progress`).
-    ``on_result`` is called once per finished call (for the caller's bar).
-    """
-    calls = list(calls)
-    done = on_result or (lambda: None)
-    if n_jobs == 1:
-        results = []
-        for args in calls:
-            results.append(_call_with_blas_threads(fn, None, args))
-            done()
-        return results
-    jobs = effective_n_jobs(n_jobs)
-    threads = blas_threads_per_job(jobs) if jobs > 1 else None
-    results = []
-    # results come back in order, each as soon as it and those before it are done
-    for result in Parallel(n_jobs=n_jobs, return_as="generator")(
-        delayed(_call_with_blas_threads)(fn, threads, args, jobs > 1) for args in calls
-    ):
-        results.append(result)
-        done()
-    return results
 
 
 def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):

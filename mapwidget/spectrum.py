@@ -13,17 +13,32 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import cache as _cache
+from .config import overriding
 from .exceptions import MeshWarning
 from .geometry import stiffness
 from .io import ShapeLike, as_shape
 from .measures import DEFAULT_HKS_TIME, HKS_K, MeasureLike, heat_kernel_signature, resolve_measure
 from .progress import progress_bar
+from .shape import Shape
 from .solvers import max_k, residuals, resolve_solver, solve_eigenproblem
+from .spec import ArrayMeasure, SpectralSpec
 
-__all__ = ["as_basis", "LaplaceBasis", "laplace_basis", "vertex_measure", "hks"]
+__all__ = [
+    "as_basis",
+    "LaplaceBasis",
+    "BasisStore",
+    "laplace_basis",
+    "solve_basis",
+    "vertex_measure",
+    "measure_of",
+    "hks",
+    "hks_of",
+]
 
-#: Bumped whenever a change to the solvers changes cached results.
-CACHE_VERSION = 3
+#: Bumped whenever a change to the solvers or to the cache key changes what an entry means.
+#: 4: entries are keyed by the spectral spec (mesh, measure name or array digest, normalize,
+#: HKS time, solver) instead of the resolved measure array.
+CACHE_VERSION = 4
 #: Mass given to vertices that no face uses, relative to the mean vertex mass.
 #: Positive so that F stays invertible; tiny so that they carry no weight.
 UNREFERENCED_MASS = 1e-10
@@ -168,9 +183,10 @@ def laplace_basis(
         The eigensolver; the table in :mod:`mapwidget.solvers` says what each
         does and which one ``"auto"`` picks.
     cache : bool
-        Read and write the on-disk cache (see :mod:`mapwidget.cache`).
+        Read and write the on-disk cache (see :mod:`mapwidget.cache`); False
+        switches it off for this call (as ``config_context(cache=False)`` does).
     progress : bool, optional
-        Show a ``tqdm`` bar; default from ``MAPWIDGET_PROGRESS``.
+        Show a ``tqdm`` bar; default from the context and ``MAPWIDGET_PROGRESS``.
 
     Returns
     -------
@@ -187,12 +203,15 @@ def laplace_basis(
     glued for the solve and share values and mass, so a seam is not a cut.
     """
     shape = as_shape(shape)
-    k = int(k)
-    if k < 1:
-        raise ValueError(f"k must be a positive number of eigenpairs, got {k}")
-    opts = dict(solver=solver, cache=cache, progress=progress)
-    mu = vertex_measure(shape, measure, normalize=normalize, hks_time=hks_time, **opts)
-    return _solve_basis(shape, k, mu, **opts)
+    spec = SpectralSpec(_one_measure(measure), normalize=normalize, hks_time=hks_time, solver=solver)
+    with overriding(cache=cache, progress=progress):
+        return solve_basis(shape, k, spec)
+
+
+def _one_measure(measure):
+    if isinstance(measure, tuple):
+        raise ValueError("a basis is of one shape: give one measure, not a (source, target) pair")
+    return measure
 
 
 def vertex_measure(
@@ -224,11 +243,21 @@ def vertex_measure(
     (n_vertices,) ndarray of float64
     """
     shape = as_shape(shape)
-    # the HKS measure is made from the shape's own area basis, solved first
-    signature = (
-        hks(shape, hks_time, solver=solver, cache=cache, progress=progress) if _is_name(measure, "hks") else None
+    spec = SpectralSpec(_one_measure(measure), normalize=normalize, hks_time=hks_time, solver=solver)
+    with overriding(cache=cache, progress=progress):
+        return measure_of(shape, spec)
+
+
+def measure_of(shape: Shape, spec: SpectralSpec, role: str = "source") -> np.ndarray:
+    """The per-vertex measure ``spec`` gives ``role``'s shape (the HKS one solves its area basis first)."""
+    m = spec.side(role)
+    signature = None
+    if m == "hks":
+        # the HKS measure is made from the shape's own area basis
+        signature = hks_of(shape, spec.hks_time, spec.area())
+    return resolve_measure(
+        shape, m.values if isinstance(m, ArrayMeasure) else m, normalize=spec.normalize, hks=signature
     )
-    return resolve_measure(shape, measure, normalize=normalize, hks=signature)
 
 
 def hks(
@@ -258,27 +287,62 @@ def hks(
     (n_vertices,) ndarray
     """
     shape = as_shape(shape)
-    basis = laplace_basis(
-        shape, _capped_pairs(shape, int(k), solver), "area", solver=solver, cache=cache, progress=progress
-    )
+    with overriding(cache=cache, progress=progress):
+        return hks_of(shape, time, SpectralSpec("area", solver=solver), int(k))
+
+
+def hks_of(shape: Shape, time: float, spec: SpectralSpec, k: int = HKS_K) -> np.ndarray:
+    """The heat kernel signature from ``shape``'s basis under ``spec`` (an area spec), k capped by the mesh."""
+    n_solve = shape.solve_layout.vertices.shape[0]
+    basis = solve_basis(shape, min(k, max_k(n_solve, resolve_solver(n_solve, k, spec.solver))), spec)
     return heat_kernel_signature(basis.eigenvalues, basis.eigenvectors, time)
 
 
-def _is_name(measure, name):
-    return isinstance(measure, str) and measure == name
+class BasisStore:
+    """Bases solved in this process, by mesh and by spec side; the largest serves every smaller k.
+
+    One store serves a :class:`mapwidget.Correspondence`, or several that share
+    shapes (a collection's target, the maps of one pair), so that a basis is
+    solved once for all of them; the disk cache (:mod:`mapwidget.cache`) does
+    the same across processes.
+    """
+
+    def __init__(self) -> None:
+        self._bases: dict[tuple, LaplaceBasis] = {}
+
+    def basis(self, shape: Shape, k: int, spec: SpectralSpec, role: str = "source") -> LaplaceBasis:
+        """``k`` functions on ``shape`` under ``spec``'s measure of ``role``."""
+        key = (shape.fingerprint, spec.side_key(role))
+        have = self._bases.get(key)
+        if have is None or have.k < k:
+            have = solve_basis(shape, k, spec, role)
+            self._bases[key] = have
+        return have if have.k == k else have.truncate(k)
+
+    def add(self, shape: Shape, spec: SpectralSpec, basis: LaplaceBasis, role: str = "source") -> None:
+        """Keep a basis solved elsewhere (a parallel worker) for ``shape`` and ``spec``'s ``role``."""
+        key = (shape.fingerprint, spec.side_key(role))
+        if key not in self._bases or self._bases[key].k < basis.k:
+            self._bases[key] = basis
+
+    def __len__(self) -> int:
+        return len(self._bases)
 
 
-def _capped_pairs(shape, k, solver):
-    """``k``, or the most pairs the solver can return for this mesh if fewer."""
-    n_solve = shape.solve_layout.vertices.shape[0]
-    return min(k, max_k(n_solve, resolve_solver(n_solve, k, solver)))
+def solve_basis(shape: Shape, k: int, spec: SpectralSpec, role: str = "source") -> LaplaceBasis:
+    """The basis of ``W φ = λ F φ`` with ``F`` the measure ``spec`` gives ``role``'s shape.
 
-
-def _solve_basis(shape, k, mu, *, solver, cache, progress):
-    """The basis of ``W φ = λ diag(mu) φ`` for a resolved measure ``mu``."""
+    Served from the disk cache when an entry with at least ``k`` pairs is there
+    (the cache key is the mesh, ``spec.side_key(role)`` and :data:`CACHE_VERSION`);
+    solved and stored otherwise.
+    """
+    k = int(k)
+    if k < 1:
+        raise ValueError(f"k must be a positive number of eigenpairs, got {k}")
     layout = shape.solve_layout
     n_solve = layout.vertices.shape[0]
-    limit = max_k(n_solve, resolve_solver(n_solve, k, solver))
+    solver = resolve_solver(n_solve, k, spec.solver)
+    limit = max_k(n_solve, solver)
     if k > limit:
         raise ValueError(
             f"k={k} eigenpairs were asked for, but {shape!r} has only {n_solve} distinct "
@@ -290,11 +354,10 @@ def _solve_basis(shape, k, mu, *, solver, cache, progress):
     # needs 100 area pairs of a shape whose 300 are usually there already).
     # The solvers agree to round-off, so "auto" shares entries across them;
     # a solver asked for by name gets entries of its own.
-    requested = solver
-    family = _cache.make_key("basis", CACHE_VERSION, shape.fingerprint, mu, requested)
-    key = f"{family}-{k}"
-    if cache:
-        hit = _cache.load_at_least(family, k)
+    family = _cache.make_key("basis", CACHE_VERSION, shape.fingerprint, spec.side_key(role))
+    folder = _cache.cache_dir()
+    if folder is not None:
+        hit = _cache.load_at_least(family, k, folder)
         if hit is not None:
             _, arr = hit
             return LaplaceBasis(
@@ -304,10 +367,11 @@ def _solve_basis(shape, k, mu, *, solver, cache, progress):
                 str(arr["solver"]),
                 {"cached": True},
             )
+    mu = measure_of(shape, spec, role)
 
     label = shape.name or "shape"
     # "functions", not "k": this may be the source basis (k_source), not the scale k
-    with progress_bar(2, f"eigenbasis of {label}: {k} functions", progress) as bar:
+    with progress_bar(2, f"eigenbasis of {label}: {k} functions") as bar:
         if layout.identity:
             W, mu_solve = shape.stiffness, mu
         else:
@@ -326,16 +390,18 @@ def _solve_basis(shape, k, mu, *, solver, cache, progress):
                 stacklevel=3,
             )
         bar.update(1)
-        vals, vecs, used_solver = solve_eigenproblem(W, mu_solve, k, solver=solver, progress=bar)
+        vals, vecs = solve_eigenproblem(W, mu_solve, k, solver=solver, progress=bar)[:2]
         bar.update(1)
     if not layout.identity:
         vecs, mu = _expand(shape, layout, vecs, mu_solve)
     else:
         mu = mu_solve
-    basis = LaplaceBasis(vals, np.ascontiguousarray(vecs), mu, used_solver, {"cached": False})
-    if cache:
+    basis = LaplaceBasis(vals, np.ascontiguousarray(vecs), mu, solver, {"cached": False})
+    if folder is not None:
         _cache.store(
-            key, {"eigenvalues": vals, "eigenvectors": basis.eigenvectors, "mass": mu, "solver": np.array(used_solver)}
+            f"{family}-{k}",
+            {"eigenvalues": vals, "eigenvectors": basis.eigenvectors, "mass": mu, "solver": np.array(solver)},
+            folder,
         )
     return basis
 

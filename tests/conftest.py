@@ -14,6 +14,23 @@ import tempfile
 os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 
 
+def pytest_collection_modifyitems(config, items):
+    """One pytest-xdist group per test file, and per front end in the browser modules.
+
+    ``scripts/test.sh`` runs the suite with ``--dist loadgroup``: a notebook's
+    cells share one kernel, and a browser module's tests share one Jupyter
+    server per front end, so each such group must run on one worker. The
+    browser modules split by front end, so that JupyterLab and Notebook 7 run
+    on different workers at once.
+    """
+    for item in items:
+        group = item.nodeid.split("::")[0]
+        callspec = getattr(item, "callspec", None)
+        if item.get_closest_marker("ui") is not None and callspec is not None and "server" in callspec.params:
+            group += f":{callspec.params['server']}"  # no brackets: xdist reads a "]" after the "@" as a test parameter
+        item.add_marker(pytest.mark.xdist_group(group))
+
+
 @pytest.fixture(autouse=True)
 def _isolated_cache(tmp_path_factory, monkeypatch):
     monkeypatch.setenv("MAPWIDGET_CACHE", str(session_cache(tmp_path_factory)))

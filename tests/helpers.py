@@ -60,8 +60,14 @@ def run_cli(*args, cwd=None, **kwargs):
 
 
 def session_cache(tmp_path_factory):
-    """The basis cache of this test session (never the user's; conftest points every test at it)."""
-    return tmp_path_factory.getbasetemp() / "cache"
+    """The basis cache of this test session (never the user's; conftest points every test at it).
+
+    Under pytest-xdist every worker has a base folder of its own inside the
+    session's; the cache sits in the session's, shared by the workers (entries
+    are written to a temporary file and renamed, so concurrent writers are safe).
+    """
+    base = tmp_path_factory.getbasetemp()
+    return (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "cache"
 
 
 def start_jupyter(root, front_end, cache, progress=False):
@@ -123,6 +129,21 @@ def start_jupyter(root, front_end, cache, progress=False):
             time.sleep(0.5)
     proc.kill()
     pytest.fail(f"jupyter {module} did not start: {log_path.read_text()[-2000:]}")
+
+
+def shutdown_kernels(base):
+    """Shut down every kernel of the Jupyter server at ``base`` (closing a page leaves its kernel running)."""
+    import json
+    import urllib.request
+
+    with urllib.request.urlopen(f"{base}/api/kernels", timeout=10) as reply:
+        kernels = json.load(reply)
+    for kernel in kernels:
+        request = urllib.request.Request(f"{base}/api/kernels/{kernel['id']}", method="DELETE")
+        try:
+            urllib.request.urlopen(request, timeout=30).close()
+        except OSError:
+            pass  # already gone
 
 
 def stop_jupyter(proc):

@@ -163,13 +163,23 @@ def _shots(pg, out, tag):
     return shots
 
 
-def _click_and_wait(pg, locator, before, out, tag):
+def _recoloured(a, b):
+    return np.abs(a - b).mean() > 0.5
+
+
+def _touched(a, b):
+    """Some pixels changed (a marked point is a few pixels, far below a recolouring's mean change)."""
+    return (np.abs(a - b).sum(axis=2) > 30).any()
+
+
+def _click_and_wait(pg, locator, before, out, tag, changed=_recoloured):
+    """Click, then wait (at most 60 s) until ``changed(after, before)`` holds on both canvases."""
     locator.click()
     deadline = time.time() + 60
     while time.time() < deadline:
         pg.wait_for_timeout(700)
         after = _shots(pg, out, tag)
-        if all(np.abs(a - b).mean() > 0.5 for a, b in zip(after, before)):
+        if all(changed(a, b) for a, b in zip(after, before)):
             return after
     return after
 
@@ -283,7 +293,9 @@ def test_marked_vertex_and_wireframe_are_drawn(page):
     if "vertex x =" not in pg.locator("body").inner_text():
         test_double_click_picks_a_vertex(page)
     before = _shots(pg, out, "before-mark")
-    marked = _click_and_wait(pg, pg.get_by_role("button", name="mark vertex").first, before, out, "marked")
+    marked = _click_and_wait(
+        pg, pg.get_by_role("button", name="mark vertex").first, before, out, "marked", changed=_touched
+    )
     changed = [np.abs(a - b).sum(axis=2) > 30 for a, b in zip(marked, before)]
     # a point on each shape: a few pixels change, not the whole picture
     assert all(0 < c.sum() and c.mean() < 0.05 for c in changed), [int(c.sum()) for c in changed]

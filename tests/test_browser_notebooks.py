@@ -24,6 +24,7 @@ from helpers import (
     png_array,
     require_chromium,
     session_cache,
+    shutdown_kernels,
     start_jupyter,
     stop_jupyter,
 )
@@ -149,6 +150,7 @@ def test_notebook_runs_clean_in_the_browser(server, browser, path):
         assert not dialogs
     finally:
         page.close()
+        shutdown_kernels(base)  # a finished tutorial's kernel need not hold its memory and threads
 
 
 def test_names_from_files_stay_text(server, browser):

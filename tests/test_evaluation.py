@@ -342,7 +342,7 @@ def test_to_polyscope(demo, monkeypatch):
 
 
 def test_parallel_calls_reports_each_result_in_order():
-    from mapwidget.solvers import parallel_calls
+    from mapwidget.parallel import parallel_calls
 
     seen = []
     out = parallel_calls(pow, [(2, i) for i in range(6)], 2, on_result=lambda: seen.append(1))

@@ -1,4 +1,4 @@
-"""The house rules CI enforces: ruff (lint and format) and an API reference that builds without warnings."""
+"""The house rules CI enforces: ruff (lint and format), mypy, and an API reference that builds without warnings."""
 
 import subprocess
 import sys
@@ -21,6 +21,14 @@ def test_ruff(command):
     done = _run(*command)
     assert done.returncode == 0, (
         f"ruff {' '.join(command[1:])} found problems (run it to see and fix them):\n{done.stdout[-3000:]}{done.stderr[-1000:]}"
+    )
+
+
+def test_mypy():
+    # configured in pyproject.toml ([tool.mypy]); the version is pinned in the test extra
+    done = _run("mypy")
+    assert done.returncode == 0 and "Success: no issues found" in done.stdout, (
+        f"mypy found problems (run python -m mypy to see and fix them):\n{done.stdout[-4000:]}{done.stderr[-1000:]}"
     )
 
 

@@ -78,7 +78,10 @@ def test_stretch_shrink_and_scale(demo):
     assert ins.selected_index == ins.analysis.k - 1
     ins.k = 10
     assert ins.analysis.k == 10 and ins.index_slider.max == 10 and ins.k_slider.value == 10
-    np.testing.assert_allclose(ins.analysis.singular_values, ins._full.at_scale(10).singular_values)
+    # the numbers analyze_map gives at that scale: the default source basis for k = 10, cut from the one solved
+    direct = mw.analyze_map(d.source, d.target, d.map, k=10)
+    assert ins.analysis.k_source == direct.k_source == 100
+    np.testing.assert_allclose(ins.analysis.singular_values, direct.singular_values, rtol=1e-8)
     ins.k = 20
     ins.end = "stretch"
 
@@ -99,8 +102,7 @@ def test_callback_error_is_shown_and_widget_stays_usable(demo, monkeypatch):
     def boom(*args, **kwargs):
         raise RuntimeError("planted failure")
 
-    monkeypatch.setattr(ins.analysis, "_indicators", boom, raising=False)
-    monkeypatch.setattr(type(ins), "current_values", lambda self: boom())
+    monkeypatch.setattr(type(ins), "paint", lambda self: boom())  # what every redraw of the colours asks
     ins.index = 3
     assert "planted failure" in ins.status.value
     monkeypatch.undo()
@@ -158,7 +160,7 @@ def test_measure_change_resolves_bases(demo):
     before = ins.analysis.singular_values.copy()
     ins.measure_menu.value = "hks"
     assert ins.status.value == "" and ins.measure == "hks"
-    assert ins._full.measure == ("hks", "hks")
+    assert ins.full.measure == ("hks", "hks") and ins.analysis.spec == mw.SpectralSpec("hks")
     assert not np.allclose(ins.analysis.singular_values, before)
     ins.measure = "area"
     np.testing.assert_allclose(ins.analysis.singular_values, before, atol=1e-10)
@@ -274,9 +276,11 @@ def test_menus_follow_the_analysis_and_the_state(demo):
     ins = mw.MapInspector(custom)
     assert ins.measure_menu.value == "custom"
     ins.measure_menu.value = "area"
+    assert ins.analysis.spec == mw.SpectralSpec("area")
+    # the analysis carries its spec, array included: the inspector can go back to it
     ins.measure_menu.value = "custom"
-    assert "pass the array" in ins.status.value
-    assert ins.measure == "area" and ins.measure_menu.value == "area"  # the last good state
+    assert ins.status.value == "" and ins.measure == "custom" and ins.analysis.measure == ("custom", "custom")
+    np.testing.assert_allclose(ins.analysis.singular_values, custom.singular_values, rtol=1e-10)
 
 
 def test_display_bundle_carries_a_picture(demo):
@@ -383,8 +387,8 @@ def test_a_scale_change_clamps_the_index_and_draws_once(demo, monkeypatch):
     ins.k = 20
     ins.index = 18
     draws = []
-    original = type(ins)._draw_colours
-    monkeypatch.setattr(type(ins), "_draw_colours", lambda self: (draws.append(1), original(self)))
+    original = type(ins).paint
+    monkeypatch.setattr(type(ins), "paint", lambda self: (draws.append(1), original(self))[1])
     ins.k = 10
     assert ins.index == 10 and ins.index_slider.value == 10 and ins.index_slider.max == 10
     assert draws == [1]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import mapwidget as mw
-from mapwidget import datasets, solvers
+from mapwidget import datasets, parallel, solvers
 
 from helpers import grid
 
@@ -119,19 +119,19 @@ def test_parallel_bands_run_with_the_cores_shared_out(monkeypatch):
         asked.append(threads)
         yield
 
-    monkeypatch.setattr(solvers, "limited_blas", record)
+    monkeypatch.setattr(parallel, "limited_blas", record)
     monkeypatch.setattr(
         solvers, "_eigsh_band", lambda W, mass, k, sigma: (np.arange(3.0) + sigma, np.eye(W.shape[0], 3), sigma, None)
     )
-    monkeypatch.setattr(solvers.os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(parallel.os, "cpu_count", lambda: 2)
     W, m = _problem(datasets.icosphere(2))
     with joblib.parallel_config(backend="threading"):  # in-process, so the patches are seen
         solvers._solve_bands(W, m, 3, [1.0, 2.0], 2, 1.0)
     assert asked == [1, 1]  # 2 cores shared by 2 jobs
     asked.clear()
-    solvers._solve_bands(W, m, 3, [1.0], 2, 1.0)  # one band, in this process: no limit
-    assert asked == [None]
-    assert solvers.blas_threads_per_job(3) == 1 and solvers.blas_threads_per_job(1) == 2
+    solvers._solve_bands(W, m, 3, [1.0], 2, 1.0)  # one band, in this process: BLAS left as it is
+    assert asked == []
+    assert parallel.blas_threads_per_job(3) == 1 and parallel.blas_threads_per_job(1) == 2
 
 
 def test_limited_blas_limits_and_restores():
@@ -142,10 +142,10 @@ def test_limited_blas_limits_and_restores():
 
     with threadpool_limits(2, user_api="blas"):
         assert blas_threads() == {2}
-        with solvers.limited_blas(1):
+        with parallel.limited_blas(1):
             assert blas_threads() == {1}
         assert blas_threads() == {2}
-        with solvers.limited_blas(None):
+        with parallel.limited_blas(None):
             assert blas_threads() == {2}
 
 
@@ -157,9 +157,26 @@ def _bars_on(_):
 
 def test_parallel_workers_draw_no_progress_bars():
     # a worker's bar reaches a notebook as raw stderr text; the caller's bar counts instead
-    assert solvers.parallel_calls(_bars_on, [(0,), (1,)], n_jobs=1) == [True, True]
-    assert solvers.parallel_calls(_bars_on, [(0,), (1,)], n_jobs=2) == [False, False]
+    assert parallel.parallel_calls(_bars_on, [(0,), (1,)], n_jobs=1) == [True, True]
+    assert parallel.parallel_calls(_bars_on, [(0,), (1,)], n_jobs=2) == [False, False]
     counted = []
-    solvers.parallel_calls(_bars_on, [(0,), (1,), (2,)], n_jobs=2, on_result=lambda: counted.append(1))
+    parallel.parallel_calls(_bars_on, [(0,), (1,), (2,)], n_jobs=2, on_result=lambda: counted.append(1))
     assert len(counted) == 3
     assert _bars_on(0)  # the caller's own bars are untouched
+
+
+def _cache_setting(_):
+    from mapwidget.config import get_config
+
+    return get_config().cache
+
+
+def test_parallel_workers_run_under_the_callers_settings(tmp_path):
+    # a worker process has a context of its own: the caller's settings travel with each call
+    import mapwidget as mw
+
+    with mw.config_context(cache=False):
+        assert parallel.parallel_calls(_cache_setting, [(0,), (1,)], n_jobs=2) == [False, False]
+    with mw.config_context(cache=str(tmp_path)):
+        assert parallel.parallel_calls(_cache_setting, [(0,)], n_jobs=2) == [str(tmp_path)]
+    assert parallel.parallel_calls(_cache_setting, [(0,)], n_jobs=2) == [True]

@@ -6,21 +6,85 @@ import html
 
 import ipywidgets as w
 import numpy as np
-from traitlets import Float as FloatTrait
-from traitlets import Int, TraitError, Tuple, Unicode, validate
+from traitlets import Int, TraitError, validate
 
-from ..analysis import CollectionAnalysis, analyze_collection
+from ..analysis import CollectionAnalysis
+from ..correspondence import analyze_collection
 from .camera import checked_up, up_axis
-from .colors import DEFAULT_CMAP, shared_range, to_rgb
+from .colors import DEFAULT_CMAP
+from .display import Paint, joint_paint
+from .model import ColourState
 from .plot import agg_figure, canvas_png
 from .scene import ShapeView
 from .static import plot_shapes
 from .widget import CMAPS, ColorBar, Inspector, plot_layout
 
-__all__ = ["CollectionInspector"]
+__all__ = ["CollectionModel", "CollectionInspector"]
 
 
-class CollectionInspector(Inspector, w.VBox):
+class CollectionModel(ColourState):
+    """The state of an inspector of a collection: the joint function shown and the map shown with it.
+
+    Parameters
+    ----------
+    sources : sequence of Shape-like, or a CollectionAnalysis
+    target : Shape-like, optional
+    maps : sequence of int arrays, optional
+    k : int
+    up : str, optional
+        The shapes' up axis; default detected from the target and the first source.
+    **analysis_kwargs
+        Passed to :func:`mapwidget.analyze_collection`.
+    """
+
+    function = Int(1).tag(sync=True)
+    map_index = Int(None, allow_none=True).tag(sync=True)
+
+    STATE = ("function", "map_index", "cmap", "color_range")
+
+    def __init__(self, sources, target=None, maps=None, k=30, cmap=DEFAULT_CMAP, *, up=None, **analysis_kwargs):
+        self._ready = False
+        if isinstance(sources, CollectionAnalysis):
+            self.collection = sources
+        else:
+            if target is None or maps is None:
+                raise TypeError(
+                    "CollectionInspector(sources, target, maps, ...) needs the target and the maps, or a CollectionAnalysis"
+                )
+            self.collection = analyze_collection(sources, target, maps, k=k, **analysis_kwargs)
+        c = self.collection
+        self.up = up_axis(c.target, c.sources[0]) if up is None else checked_up(up)
+        super().__init__(cmap=cmap)
+        self._start_state()
+
+    @validate("function")
+    def _valid_function(self, proposal):
+        v, k = proposal["value"], self.collection.k
+        if not 1 <= v <= k:
+            raise TraitError(f"function must be in 1..{k} (the collection's k); got {v}")
+        return v
+
+    @validate("map_index")
+    def _valid_map(self, proposal):
+        v, n = proposal["value"], self.collection.n_maps
+        if v is not None and not 0 <= v < n:
+            raise TraitError(f"map_index must be None (the most distorting map) or in 0..{n - 1}; got {v}")
+        return v
+
+    @property
+    def selected_map(self) -> int:
+        """The map shown: ``map_index``, or the one that distorts the function most."""
+        j = self.function - 1
+        return self.collection.most_distorting(j) if self.map_index is None else self.map_index
+
+    def paint(self) -> Paint:
+        """Joint function ``w_j`` on the target, ``w_j ∘ T_i`` on the source shown (:mod:`mapwidget.viz.display`)."""
+        return joint_paint(
+            self.collection, self.function - 1, self.selected_map, cmap=self.cmap, color_range=self.color_range
+        )
+
+
+class CollectionInspector(CollectionModel, Inspector, w.VBox):
     """The functions a whole collection of maps distorts most (paper §5.1).
 
     The target (right) shows joint function ``w_j``; the source beside it is the
@@ -50,13 +114,6 @@ class CollectionInspector(Inspector, w.VBox):
     ================ ====================================================
     """
 
-    function = Int(1).tag(sync=True)
-    map_index = Int(None, allow_none=True).tag(sync=True)
-    cmap = Unicode(DEFAULT_CMAP).tag(sync=True)
-    color_range = Tuple(FloatTrait(), FloatTrait(), default_value=None, allow_none=True).tag(sync=True)
-
-    _STATE = ("function", "map_index", "cmap", "color_range")
-
     def __init__(
         self,
         sources,
@@ -70,20 +127,11 @@ class CollectionInspector(Inspector, w.VBox):
         up=None,
         **analysis_kwargs,
     ):
-        self._ready = False
-        if isinstance(sources, CollectionAnalysis):
-            self.collection = sources
-        else:
-            if target is None or maps is None:
-                raise TypeError(
-                    "CollectionInspector(sources, target, maps, ...) needs the target and the maps, or a CollectionAnalysis"
-                )
-            self.collection = analyze_collection(sources, target, maps, k=k, **analysis_kwargs)
+        CollectionModel.__init__(self, sources, target, maps, k, cmap, up=up, **analysis_kwargs)
         c = self.collection
-        self.up = up_axis(c.target, c.sources[0]) if up is None else checked_up(up)
         self._size = (width, height)
         self.target_view = ShapeView(c.target, width, height, up=self.up)
-        self._source_views = {}
+        self._source_views: dict = {}
         self.function_slider = w.IntSlider(value=1, min=1, max=c.k, description="function", continuous_update=False)
         names = [(f"{i}: {s.name or 'source'}", i) for i, s in enumerate(c.sources)]
         self.map_menu = w.Dropdown(options=[("most distorting", -1)] + names, value=-1, description="source")
@@ -93,15 +141,12 @@ class CollectionInspector(Inspector, w.VBox):
         self.colorbar = ColorBar(width)
         self.readout = w.HTML()
         self.status = w.HTML()
-        super().__init__(
-            [
-                w.HBox([self.source_box, self.target_view.renderer]),
-                self.colorbar,
-                w.HBox([w.VBox([self.function_slider, self.map_menu, self.cmap_menu, self.readout]), self.bars]),
-                self.status,
-            ],
-            cmap=cmap,
-        )
+        self.children = [
+            w.HBox([self.source_box, self.target_view.renderer]),
+            self.colorbar,
+            w.HBox([w.VBox([self.function_slider, self.map_menu, self.cmap_menu, self.readout]), self.bars]),
+            self.status,
+        ]
         self._bind("function", self.function_slider)
         self._bind(
             "map_index",
@@ -112,75 +157,41 @@ class CollectionInspector(Inspector, w.VBox):
         self._bind("cmap", self.cmap_menu)
         self._start()
 
-    @validate("function")
-    def _valid_function(self, proposal):
-        v, k = proposal["value"], self.collection.k
-        if not 1 <= v <= k:
-            raise TraitError(f"function must be in 1..{k} (the collection's k); got {v}")
-        return v
-
-    @validate("map_index")
-    def _valid_map(self, proposal):
-        v, n = proposal["value"], self.collection.n_maps
-        if v is not None and not 0 <= v < n:
-            raise TraitError(f"map_index must be None (the most distorting map) or in 0..{n - 1}; got {v}")
-        return v
-
     def __repr__(self):
         c = self.collection
         return (
             f"<CollectionInspector {c.n_maps} maps -> {c.target.name or 'target'}, k={c.k}, function #{self.function}>"
         )
 
-    @property
-    def selected_map(self):
-        """The map shown: ``map_index``, or the one that distorts the function most."""
-        j = self.function - 1
-        return self.collection.most_distorting(j) if self.map_index is None else self.map_index
-
     def source_view(self, i):
         if i not in self._source_views:
             self._source_views[i] = ShapeView(self.collection.sources[i], *self._size, up=self.up)
         return self._source_views[i]
 
-    def _values(self):
-        c = self.collection
-        j = self.function - 1
-        i = self.selected_map
-        w_n = c.target_functions[:, j]
-        w_m = w_n[c.maps[i]]
-        lo, hi = shared_range(w_m, w_n) if self.color_range is None else self.color_range
-        return i, j, w_m, w_n, lo, hi
-
     def _snapshot_figure(self):
         c = self.collection
-        i, j, w_m, w_n, lo, hi = self._values()
+        p = self.paint()
+        i = self.selected_map
         return plot_shapes(
-            [
-                (c.sources[i], w_m, f"map {i}: w{j + 1}∘T"),
-                (c.target, w_n, f"target: joint function w{j + 1} (s = {c.singular_values[j]:.3f})"),
-            ],
+            [(c.sources[i], p.source, p.source_label), (c.target, p.target, p.target_label)],
             shared=True,
-            cmap=self.cmap,
-            color_range=(lo, hi),
-            colorbar_label=f"w{j + 1} on the target and w{j + 1}∘T on map {i}'s source, one scale",
+            cmap=p.cmap,
+            color_range=p.range,
+            colorbar_label=p.bar_label.replace(" (fixed range)", ""),
             up=self.up,
         )
 
     def _draw(self, names):
         c = self.collection
-        i, j, w_m, w_n, lo, hi = self._values()
+        p = self.paint()
+        i, j = self.selected_map, self.function - 1
         view = self.source_view(i)
-        view.set_colors(to_rgb(w_m, lo, hi, self.cmap))
-        self.target_view.set_colors(to_rgb(w_n, lo, hi, self.cmap))
+        src_rgb, tgt_rgb = p.colors()
+        view.set_colors(src_rgb)
+        self.target_view.set_colors(tgt_rgb)
         self.source_box.children = (view.renderer,)
-        self.colorbar.show(
-            self.cmap,
-            lo,
-            hi,
-            f"w<sub>{j + 1}</sub> on the target and w<sub>{j + 1}</sub>∘T on map {i}'s source, one scale"
-            + ("" if self.color_range is None else " (fixed range)"),
-        )
+        label = html.escape(p.bar_label).replace(f"w{j + 1}", f"w<sub>{j + 1}</sub>")
+        self.colorbar.show(p.cmap, *p.range, label)
         if names & {"function", "map_index"}:
             self.bars.value = _bar_png(c.block_norms[:, j], i, j)
         self.readout.value = (

@@ -3,27 +3,102 @@
 from __future__ import annotations
 
 import html
+from dataclasses import replace
 
 import ipywidgets as w
 import numpy as np
-from traitlets import Float as FloatTrait
-from traitlets import Int, Tuple, Unicode, validate
+from traitlets import Unicode, validate
 
-from ..diagnosis import diagnose_map
+from ..config import overriding
+from ..correspondence import Correspondence
+from ..io import as_shape
+from ..spectrum import BasisStore
 from .camera import checked_up, up_axis
-from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, region_rgb, shared_range, to_rgb
+from .colors import DEFAULT_CMAP, SCORE_CMAP, shared_range
+from .display import Paint, indicator_paint, regions_paint, score_paint, score_range
+from .model import SelectionState, one_of
 from .scene import ShapeView
-from .static import plot_shapes, score_range
-from .widget import ColorBar, Inspector, one_of
+from .static import plot_shapes
+from .widget import ColorBar, Inspector
 
-__all__ = ["CompareInspector"]
+__all__ = ["CompareModel", "CompareInspector"]
 
 
-class CompareInspector(Inspector, w.VBox):
+class CompareModel(SelectionState):
+    """The state of a comparison of 2–4 maps of one pair: a view, and the indicator shown in each map's analysis.
+
+    Parameters
+    ----------
+    source, target : Shape-like
+    maps : mapping of str to (n_source,) int array
+        Two to four maps source → target, by name.
+    k : int
+        Scale of the analyses and diagnoses.
+    up : str, optional
+        The shapes' up axis; default detected from both.
+
+    Attributes
+    ----------
+    names : list of str
+    diagnoses : list of MapDiagnosis
+        One per map; ``diagnoses[i].analysis`` is map i's analysis.
+    """
+
+    VIEWS = ("indicators", "score", "regions")
+
+    view = Unicode("indicators").tag(sync=True)
+
+    STATE = ("view", "index", "end", "cmap", "color_range")
+
+    def __init__(self, source, target, maps, k=30, cmap=DEFAULT_CMAP, *, up=None):
+        self._ready = False
+        maps = dict(maps)
+        if not 2 <= len(maps) <= 4:
+            raise ValueError(f"CompareInspector shows 2 to 4 maps side by side, got {len(maps)}")
+        source, target = as_shape(source, "source"), as_shape(target, "target")
+        self.names = [str(n) for n in maps]
+        store = BasisStore()  # the maps of one pair share its bases
+        pairs = [Correspondence(source, target, t, store=store, name=f"map {n!r}") for n, t in maps.items()]
+        with overriding(progress=False):
+            self.diagnoses = [pair.diagnose(k) for pair in pairs]
+        first = self.diagnoses[0]
+        self.k = k
+        self.up = up_axis(first.source, first.target) if up is None else checked_up(up)
+        super().__init__(cmap=cmap)
+        self._start_state()
+
+    def _scale(self) -> int:
+        return self.k
+
+    @validate("view")
+    def _valid_view(self, proposal):
+        return one_of("view", proposal["value"], self.VIEWS)
+
+    def paints(self) -> list[Paint]:
+        """What each map's column paints, all under one colour range (:mod:`mapwidget.viz.display`)."""
+        if self.view == "regions":
+            return [regions_paint(d) for d in self.diagnoses]
+        if self.view == "score":
+            lo_hi = score_range(np.concatenate([d.score for d in self.diagnoses]))
+            return [score_paint(d, color_range=lo_hi) for d in self.diagnoses]
+        paints = [indicator_paint(d.analysis, self.position(d.analysis.k), cmap=self.cmap) for d in self.diagnoses]
+        if self.color_range is None:
+            lo_hi = shared_range(*[v for p in paints for v in (p.source, p.target)])
+        else:
+            lo_hi = self.color_range
+        return [replace(p, range=lo_hi) for p in paints]
+
+    def current_values(self):
+        """Per map, the (source, target) values of the current view (None for regions)."""
+        return [None if p.source is None else (p.source, p.target) for p in self.paints()]
+
+
+class CompareInspector(CompareModel, Inspector, w.VBox):
     """2–4 maps of one pair side by side, under one colour scale (issue #11).
 
     Each column is one map: its source on top, the target below. The views:
-    ``indicators`` (indicator i of each map's own analysis, w∘T and w),
+    ``indicators`` (indicator i of each map's own analysis: ``w∘T`` or, at the
+    shrink end, ``Φ_M U``, and ``w``, as :mod:`mapwidget.viz.display` says),
     ``score`` (each map's diagnosis score on the source; the target shows the
     mean score of the vertices mapped there) and ``regions`` (problem regions
     and their images). One colour range covers every column.
@@ -53,26 +128,9 @@ class CompareInspector(Inspector, w.VBox):
     ================ ====================================================
     """
 
-    VIEWS = ("indicators", "score", "regions")
-
-    view = Unicode("indicators").tag(sync=True)
-    index = Int(1).tag(sync=True)
-    end = Unicode("stretch").tag(sync=True)
-    cmap = Unicode(DEFAULT_CMAP).tag(sync=True)
-    color_range = Tuple(FloatTrait(), FloatTrait(), default_value=None, allow_none=True).tag(sync=True)
-
-    _STATE = ("view", "index", "end", "cmap", "color_range")
-
     def __init__(self, source, target, maps, k=30, width=260, height=220, cmap=DEFAULT_CMAP, *, up=None):
-        self._ready = False
-        maps = dict(maps)
-        if not 2 <= len(maps) <= 4:
-            raise ValueError(f"CompareInspector shows 2 to 4 maps side by side, got {len(maps)}")
-        self.names = [str(n) for n in maps]
-        self.diagnoses = [diagnose_map(source, target, t, k=k, progress=False) for t in maps.values()]
+        CompareModel.__init__(self, source, target, maps, k, cmap, up=up)
         first = self.diagnoses[0]
-        self.k = k
-        self.up = up_axis(first.source, first.target) if up is None else checked_up(up)
         self.source_views = [ShapeView(first.source, width, height, up=self.up) for _ in self.names]
         self.target_views = [ShapeView(first.target, width, height, up=self.up) for _ in self.names]
         self.view_buttons = w.ToggleButtons(options=list(self.VIEWS), description="view")
@@ -85,88 +143,46 @@ class CompareInspector(Inspector, w.VBox):
             w.VBox([w.HTML(f"<b>{html.escape(name)}</b>"), sv.renderer, tv.renderer, readout])
             for name, sv, tv, readout in zip(self.names, self.source_views, self.target_views, self.readouts)
         ]
-        super().__init__(
-            [
-                w.HBox(columns),
-                self.colorbar,
-                w.HBox([self.view_buttons, self.end_buttons]),
-                self.index_slider,
-                self.status,
-            ],
-            cmap=cmap,
-        )
+        self.children = [
+            w.HBox(columns),
+            self.colorbar,
+            w.HBox([self.view_buttons, self.end_buttons]),
+            self.index_slider,
+            self.status,
+        ]
         self._bind("view", self.view_buttons)
         self._bind("index", self.index_slider)
         self._bind("end", self.end_buttons)
         self._start()
 
-    @validate("view")
-    def _valid_view(self, proposal):
-        return one_of("view", proposal["value"], self.VIEWS)
-
     def __repr__(self):
         return f"<CompareInspector {len(self.names)} maps: {', '.join(self.names)}; {self.view}>"
 
     def _snapshot_figure(self):
-        values = self.current_values()
-        if self.view == "regions":  # the picture shows the score, on the same scale for every map
-            values = [(d.score, None) for d in self.diagnoses]
+        if self.view == "regions":  # the picture shows each source's score, on one scale for every map
+            lo_hi = score_range(np.concatenate([d.score for d in self.diagnoses]))
+            panels = [(d.source, d.score, f"{name}: score") for name, d in zip(self.names, self.diagnoses)]
+            return plot_shapes(panels, ncols=1, shared=True, cmap=SCORE_CMAP, color_range=lo_hi, up=self.up)
+        paints = self.paints()
         panels = []
-        for name, d, pair in zip(self.names, self.diagnoses, values):
-            panels.append((d.source, pair[0], f"{name}: source"))
-            if pair[1] is not None:
-                panels.append((d.target, pair[1], f"{name}: target"))
-        cmap = self.cmap if self.view == "indicators" else SCORE_CMAP
-        color_range = self.color_range if self.view == "indicators" else None
-        return plot_shapes(
-            panels, ncols=len(panels) // len(self.names), shared=True, cmap=cmap, color_range=color_range, up=self.up
-        )
-
-    def _position(self, analysis):
-        i = self.index - 1
-        return i if self.end == "stretch" else analysis.k - 1 - i
-
-    def current_values(self):
-        """Per map, the (source, target) values of the current view (None for regions)."""
-        out = []
-        for d in self.diagnoses:
-            if self.view == "indicators":
-                shown = d.analysis.indicators(self._position(d.analysis))
-                out.append((shown.source_functions[:, 0], shown.target_functions[:, 0]))
-            elif self.view == "score":
-                out.append((d.score, d.pushed_score()))
-            else:
-                out.append(None)
-        return out
+        for name, d, p in zip(self.names, self.diagnoses, paints):
+            panels += [(d.source, p.source, f"{name}: source"), (d.target, p.target, f"{name}: target")]
+        first = paints[0]
+        return plot_shapes(panels, ncols=2, shared=True, cmap=first.cmap, color_range=first.range, up=self.up)
 
     def _draw(self, names):
-        values = self.current_values()
-        view = self.view
-        if view == "regions":
+        paints = self.paints()
+        first = paints[0]
+        if first.range is None or first.cmap is None:
             self.colorbar.hide("regions in distinct colours; their images on the target in the same colours")
         else:
-            if view == "indicators":
-                lo, hi = (
-                    shared_range(*[v for pair in values for v in pair])
-                    if self.color_range is None
-                    else self.color_range
-                )
-                cmap, label = self.cmap, "indicator values, one scale for every map"
-            else:
-                lo, hi = score_range(np.concatenate([pair[0] for pair in values]))
-                cmap, label = SCORE_CMAP, "diagnosis score, one scale for every map"
-            self.colorbar.show(cmap, lo, hi, label)
-        for d, pair, sv, tv, readout in zip(
-            self.diagnoses, values, self.source_views, self.target_views, self.readouts
-        ):
-            if view == "regions":
-                shown = min(len(d.regions), len(REGION_PALETTE))
-                sv.set_colors(region_rgb(d.region_labels, shown))
-                tv.set_colors(region_rgb(d.target_labels(shown), shown))
-            else:
-                sv.set_colors(to_rgb(pair[0], lo, hi, cmap))
-                tv.set_colors(to_rgb(pair[1], lo, hi, cmap))
-            j = self._position(d.analysis)
+            what = "indicator values" if self.view == "indicators" else "diagnosis score"
+            self.colorbar.show(first.cmap, *first.range, f"{what}, one scale for every map")
+        for d, p, sv, tv, readout in zip(self.diagnoses, paints, self.source_views, self.target_views, self.readouts):
+            src_rgb, tgt_rgb = p.colors()
+            sv.set_colors(src_rgb)
+            tv.set_colors(tgt_rgb)
+            j = self.position(d.analysis.k)
             verdict = "FLIPPED" if d.flipped else "orientation kept"
             readout.value = (
                 f"s<sub>{j + 1}</sub> = {d.analysis.singular_values[j]:.3f}; median score {np.median(d.score):.2f}<br>"

@@ -11,18 +11,21 @@ from numpy.typing import ArrayLike
 from ..analysis import MapAnalysis
 from ..diagnosis import MapDiagnosis
 from ..io import ShapeLike, as_shape
-from .colors import DEFAULT_CMAP, checked_range, region_rgb, shared_range, to_rgb
+from .colors import DEFAULT_CMAP, checked_range, shared_range, to_rgb
+from .display import indicator_paint, needs_shapes, regions_paint, score_paint
 
 __all__ = ["save_ply", "to_polyscope"]
 
 
 def save_ply(
     path: str | os.PathLike,
-    shape: ShapeLike,
-    values: ArrayLike,
+    shape: ShapeLike | MapAnalysis,
+    values: ArrayLike | None = None,
     *,
     cmap: str = DEFAULT_CMAP,
     color_range: tuple[float, float] | None = None,
+    index: int = 0,
+    role: str = "source",
 ) -> None:
     """Write a mesh with per-vertex colours and the raw values, in its own vertex order.
 
@@ -30,18 +33,39 @@ def save_ply(
     ----------
     path : str or path-like
         A ``.ply`` file (binary little-endian).
-    shape : Shape-like
-    values : (n_vertices,) array_like
-        The function to show, e.g. ``analysis.target_functions[:, 0]`` or a
-        diagnosis score. It is stored as the vertex property ``quality`` (the
-        name MeshLab reads as vertex quality; trimesh keeps it in
-        ``mesh.metadata["_ply_raw"]``), and as colours under ``cmap``.
+    shape : Shape-like or MapAnalysis
+        The mesh, with ``values``; or an analysis, whose indicator ``index`` is
+        written on the ``role`` shape exactly as every view shows it
+        (:func:`mapwidget.viz.display.indicator_paint`: ``w∘T`` or ``Φ_M U`` on
+        the source, ``w`` on the target), coloured under the range shared by
+        both shapes, so that the two files of one indicator read on one scale.
+    values : (n_vertices,) array_like, optional
+        The function to show, e.g. a diagnosis score. It is stored as the vertex
+        property ``quality`` (the name MeshLab reads as vertex quality; trimesh
+        keeps it in ``mesh.metadata["_ply_raw"]``), and as colours under ``cmap``.
     cmap : str
         A matplotlib colour map.
     color_range : (float, float), optional
         Values mapped to the two ends of ``cmap``; default the range of
-        ``values``, symmetric about 0 when they change sign.
+        ``values`` (symmetric about 0 when they change sign), or for an
+        analysis the range shared by both shapes.
+    index : int
+        With an analysis: the indicator (0 = strongest stretch, -1 = strongest shrink).
+    role : {"source", "target"}
+        With an analysis: which shape to write.
     """
+    if isinstance(shape, MapAnalysis):
+        if values is not None:
+            raise ValueError("save_ply(path, analysis) writes the analysis' own indicator: give index=, not values")
+        if role not in ("source", "target"):
+            raise ValueError(f"role must be 'source' or 'target', got {role!r}")
+        needs_shapes(shape, "save_ply")
+        paint = indicator_paint(shape, index, cmap=cmap, color_range=color_range)
+        values = paint.source if role == "source" else paint.target
+        color_range = paint.range
+        shape = shape.source if role == "source" else shape.target
+    elif values is None:
+        raise ValueError("save_ply(path, shape, values): give the per-vertex values to write (or an analysis)")
     shape = as_shape(shape)
     values = np.asarray(values, dtype=np.float64)
     if values.shape != (shape.n_vertices,):
@@ -112,31 +136,37 @@ def to_polyscope(result: MapAnalysis | MapDiagnosis, *, r: int = 3, init: bool =
     """
     ps = _polyscope()
     diagnosis = result if isinstance(result, MapDiagnosis) else None
-    analysis = result.analysis if diagnosis is not None else result
+    analysis = result.analysis if isinstance(result, MapDiagnosis) else result
     if not isinstance(analysis, MapAnalysis):
         raise TypeError(f"to_polyscope takes a MapAnalysis or a MapDiagnosis, got {type(result).__name__}")
-    if analysis.source is None or analysis.target is None:
-        raise ValueError("to_polyscope needs the shapes; pass source= and target= to analyze_fmap")
+    source, target = needs_shapes(analysis, "to_polyscope")
     if init:
         ps.init()
-    names = {"source": analysis.source.name or "source", "target": analysis.target.name or "target"}
     meshes = {
-        role: ps.register_surface_mesh(f"{role}: {names[role]}", shape.vertices, shape.faces)
-        for role, shape in (("source", analysis.source), ("target", analysis.target))
+        role: ps.register_surface_mesh(f"{role}: {shape.name or role}", shape.vertices, shape.faces)
+        for role, shape in (("source", source), ("target", target))
     }
-    r = analysis._check_r(r)
-    for end, shown in (("stretch", analysis.stretch(r)), ("shrink", analysis.shrink(r))):
-        for j in range(r):
-            label = f"{end} {j + 1} (s = {shown.singular_values[j]:.3f})"
-            w_m, w_n = shown.source_functions[:, j], shown.target_functions[:, j]
-            lo, hi = shared_range(w_m, w_n)
-            meshes["source"].add_scalar_quantity(label, w_m, vminmax=(lo, hi), cmap="coolwarm")
-            meshes["target"].add_scalar_quantity(label, w_n, vminmax=(lo, hi), cmap="coolwarm")
+    r = analysis.checked_rank(r)
+    for end, positions in (("stretch", range(r)), ("shrink", range(analysis.k - 1, analysis.k - 1 - r, -1))):
+        for n, j in enumerate(positions, start=1):
+            paint = indicator_paint(analysis, j)
+            label = f"{end} {n} (s = {analysis.singular_values[j]:.3f})"
+            meshes["source"].add_scalar_quantity(
+                f"{label}: {paint.source_label}", paint.source, vminmax=paint.range, cmap="coolwarm"
+            )
+            meshes["target"].add_scalar_quantity(
+                f"{label}: {paint.target_label}", paint.target, vminmax=paint.range, cmap="coolwarm"
+            )
     if diagnosis is not None:
         d = diagnosis
-        meshes["source"].add_scalar_quantity("diagnosis score", d.score, vminmax=(0.0, 3.0), cmap="reds")
+        score = score_paint(d)
+        meshes["source"].add_scalar_quantity("diagnosis score", score.source, vminmax=score.range, cmap="reds")
+        meshes["target"].add_scalar_quantity(
+            "diagnosis score (mean of the vertices mapped here)", score.target, vminmax=score.range, cmap="reds"
+        )
         for name, values in d.components.items():
             meshes["source"].add_scalar_quantity(f"component: {name}", values)
-        meshes["source"].add_color_quantity("regions", region_rgb(d.region_labels))
-        meshes["target"].add_color_quantity("regions (images)", region_rgb(d.target_labels()))
+        regions = regions_paint(d)
+        meshes["source"].add_color_quantity("regions", regions.source_rgb)
+        meshes["target"].add_color_quantity("regions (images)", regions.target_rgb)
     return meshes

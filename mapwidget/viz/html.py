@@ -25,9 +25,9 @@ import numpy as np
 from ..analysis import MapAnalysis
 from ..geometry import vertex_normals
 from .camera import checked_up, unit_frame, up_axis
-from .colors import DEFAULT_CMAP, shared_range, xyz_colors
+from .colors import DEFAULT_CMAP
 from .deps import require
-from .static import indicator_panels
+from .display import global_paint, indicator_paint, indicator_position, needs_shapes
 
 __all__ = ["save_html", "DEFAULT_FUNCTIONS"]
 
@@ -68,40 +68,44 @@ def page(
     up: str | None = None,
 ) -> str:
     """The HTML text of :func:`save_html`."""
-    if analysis.source is None or analysis.target is None or analysis.map is None:
-        raise ValueError("save_html needs both shapes and the point map (an analysis from analyze_map)")
-    up = up_axis(analysis.source, analysis.target) if up is None else checked_up(up)
+    source, target = needs_shapes(analysis, "save_html")
+    if analysis.map is None:
+        raise ValueError("save_html needs the point map for its global view (an analysis from analyze_map)")
+    up = up_axis(source, target) if up is None else checked_up(up)
     colormaps = require("matplotlib", "save_html").colormaps
+    start = indicator_position(analysis, index)
     r = min(int(n_functions), analysis.k)
     positions = list(dict.fromkeys([*range(r), *range(analysis.k - 1, analysis.k - 1 - r, -1)]))
     functions = []
     for j in positions:
-        w_m, label_m, w_n, label_n = indicator_panels(analysis, j)
-        lo, hi = shared_range(w_m, w_n)
+        paint = indicator_paint(analysis, j, cmap=cmap)
+        assert paint.range is not None
+        lo, hi = paint.range
         end = "stretch" if analysis.singular_values[j] >= 1 else "shrink"
         functions.append(
             {
                 "label": f"{end}: #{j + 1}, s = {analysis.singular_values[j]:.3f}",
                 "position": j,
-                "source_label": label_m,
-                "target_label": label_n,
+                "source_label": paint.source_label,
+                "target_label": paint.target_label,
                 "lo": lo,
                 "hi": hi,
-                "source": _b64(w_m, "<f4"),
-                "target": _b64(w_n, "<f4"),
+                "source": _b64(paint.source, "<f4"),
+                "target": _b64(paint.target, "<f4"),
             }
         )
-    src_rgb, tgt_rgb = xyz_colors(analysis.target.vertices, analysis.map)
+    xyz = global_paint(analysis)
+    src_rgb, tgt_rgb = xyz.colors()
     lut = np.rint(colormaps[cmap](np.linspace(0, 1, 256))[:, :3] * 255)
     data = {
-        "title": f"{analysis.source.name or 'source'} -> {analysis.target.name or 'target'}",
+        "title": f"{source.name or 'source'} -> {target.name or 'target'}",
         "k": analysis.k,
         "operator": analysis.operator,
         "singular_values": [float(x) for x in analysis.singular_values],
-        "source": _shape_data(analysis.source, up),
-        "target": _shape_data(analysis.target, up),
+        "source": _shape_data(source, up),
+        "target": _shape_data(target, up),
         "functions": functions,
-        "selected": positions.index(index % analysis.k) if index % analysis.k in positions else 0,
+        "selected": positions.index(start) if start in positions else 0,
         "xyz": {"source": _b64(np.rint(src_rgb * 255), "u1"), "target": _b64(np.rint(tgt_rgb * 255), "u1")},
         "lut": _b64(lut, "u1"),
         "cmap": cmap,

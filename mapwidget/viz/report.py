@@ -1,4 +1,4 @@
-"""One self-contained HTML report of an evaluated dataset (``mapwidget evaluate``).
+"""Self-contained HTML reports: of an evaluated dataset (``mapwidget evaluate``), of one diagnosis.
 
 Everything is inline (PNG images as data URIs, no script, no remote file), so
 the page opens offline and can be mailed. Text from files is escaped.
@@ -13,13 +13,13 @@ import os
 
 import numpy as np
 
-from ..diagnosis import REGION_LEVEL
+from ..diagnosis import REGION_LEVEL, MapDiagnosis
 from ..evaluation import ROW_FIELDS, rank_correlation
 from ..shape import Shape
 from .colors import SCORE_CMAP
 from .static import draw_shape
 
-__all__ = ["write_report", "thumbnail_png"]
+__all__ = ["write_report", "write_diagnosis_report", "thumbnail_png"]
 
 
 def _png(fig, dpi):
@@ -81,6 +81,43 @@ def _curves_png(rows, thumbnails):
     return _png(fig, 100)
 
 
+def write_diagnosis_report(path: str | os.PathLike, diagnosis: MapDiagnosis, lines: list[str], figure) -> None:
+    """One self-contained HTML page of a diagnosis (``mapwidget diagnose --output x.html``).
+
+    The figure (from :func:`mapwidget.plot_diagnosis`) is inlined as a PNG, the
+    regions are a table, ``lines`` the printed report; text from files is escaped.
+    """
+    buf = io.BytesIO()
+    figure.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    title = html.escape(diagnosis.summary())
+    rows = "".join(
+        f"<tr><td>{i + 1}</td><td>{100 * r.area_fraction:.1f}%</td><td>{r.vertices.size}</td>"
+        f"<td>{r.mean_score:.2f}</td><td>{html.escape(r.dominant)}</td><td>{r.image.size}</td>"
+        f"<td>#{r.indicator + 1} (s = {r.singular_value:.2f})</td></tr>"
+        for i, r in enumerate(diagnosis.regions)
+    )
+    text = html.escape("\n".join(lines))
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>mapwidget diagnosis</title>
+<style>body{{font-family:sans-serif;margin:2em;max-width:1400px}}table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:2px 8px;text-align:right}}img{{max-width:100%}}</style></head>
+<body><h1>Map diagnosis</h1><p>{title}</p>
+<img alt="diagnosis figure" src="{_data_uri(buf.getvalue())}">
+<h2>Problem regions</h2><table><tr><th>region</th><th>area of M</th><th>vertices</th><th>mean score</th>
+<th>dominant signal</th><th>image vertices on N</th><th>indicator</th></tr>{rows}</table>
+<h2>Report</h2><pre>{text}</pre></body></html>
+"""
+    _write(path, page)
+
+
+def _write(path, text):
+    """Write next to ``path`` and move into place: a failure leaves no half-written page."""
+    tmp = f"{os.fspath(path)}.partial"
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
 def write_report(
     path: str | os.PathLike, rows: list[dict], thumbnails: list, title: str = "mapwidget evaluation"
 ) -> None:
@@ -129,7 +166,4 @@ def write_report(
         cls = " class='failed'" if row["status"] != "ok" else ""
         parts.append(f"<tr{cls}>" + "".join(cells) + "</tr>")
     parts.append("</table></body></html>\n")
-    tmp = f"{os.fspath(path)}.partial"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write("".join(parts))
-    os.replace(tmp, path)
+    _write(path, "".join(parts))

@@ -17,22 +17,14 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..analysis import MapAnalysis
-from ..diagnosis import REGION_LEVEL, MapDiagnosis
+from ..diagnosis import MapDiagnosis
 from ..geometry import face_normals, vertex_normals
 from ..metrics import ErrorCurve, detection_auc, geodesic_error
 from ..shape import Shape
 from .camera import checked_up, up_axis, upright
-from .colors import (
-    DEFAULT_CMAP,
-    POINT_PALETTE,
-    REGION_PALETTE,
-    SCORE_CMAP,
-    checked_range,
-    region_rgb,
-    shared_range,
-    to_rgb,
-)
+from .colors import DEFAULT_CMAP, POINT_PALETTE, REGION_PALETTE, SCORE_CMAP, checked_range, shared_range, to_rgb
 from .deps import require
+from .display import indicator_paint, indicator_position, regions_paint, score_paint, score_range
 
 if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
     from matplotlib.axes import Axes
@@ -48,6 +40,7 @@ __all__ = [
     "join_points",
     "facing_azimuth",
     "plot_diagnosis",
+    "score_range",
 ]
 
 
@@ -239,18 +232,12 @@ def sv_title(analysis: MapAnalysis) -> str:
 def indicator_panels(analysis: MapAnalysis, index: int) -> tuple[np.ndarray, str, np.ndarray, str]:
     """What a view of indicator ``index`` shows: (values on M, their label, w on N, its label).
 
-    At the stretch end (s >= 1) M shows the exact pull-back ``w∘T``. At the
-    shrink end it shows the smooth counterpart ``Φ_M U_i`` instead (paper §4.2):
-    ``w∘T`` is near 0 wherever nothing maps, so the source would look empty.
-    Both are unit-norm functions, so one colour scale still serves both shapes.
+    The rule is :func:`mapwidget.viz.display.indicator_paint`'s: ``w∘T`` on M at
+    the stretch end (s >= 1), the smooth counterpart ``Φ_M U_i`` at the shrink end.
     """
-    index = index % analysis.k
-    shown = analysis.indicators(index)
-    j = index + 1
-    if analysis.singular_values[index] >= 1:
-        return shown.source_functions[:, 0], f"w{j}∘T", shown.target_functions[:, 0], f"w{j}"
-    smooth = analysis.source_basis.eigenvectors @ analysis.U[:, index]
-    return smooth, f"Φ_M U{j} (smooth counterpart of w{j}∘T)", shown.target_functions[:, 0], f"w{j}"
+    p = indicator_paint(analysis, index)
+    assert p.source is not None and p.target is not None
+    return p.source, p.source_label, p.target, p.target_label
 
 
 def plot_analysis(
@@ -299,20 +286,28 @@ def plot_analysis(
     """
     plt = require("matplotlib.pyplot", "a static figure")
 
-    up = _figure_up(up, analysis.source, analysis.target)
-    points = _checked_points(points, analysis.source.n_vertices)
     k = analysis.k
-    index = index % k
-    w_m, label_m, w_n, label_n = indicator_panels(analysis, index)
-    vmin, vmax = shared_range(w_m, w_n) if color_range is None else checked_range(color_range)
+    index = indicator_position(analysis, index)
+    if analysis.source is None or analysis.target is None:
+        return _singular_values_only(plt, analysis, index, figsize, path, dpi)
+    up = _figure_up(up, analysis.source, analysis.target)
+    marked = _checked_points(points, analysis.source.n_vertices)
+    images = None
+    if marked is not None:
+        if analysis.map is None:
+            raise ValueError("points are marked with their images T(x); this analysis has no point map")
+        images = analysis.map[marked]
+    paint = indicator_paint(analysis, index, cmap=cmap, color_range=color_range)
+    w_m, label_m, w_n, label_n = paint.source, paint.source_label, paint.target, paint.target_label
+    assert paint.range is not None
+    vmin, vmax = paint.range
     fig = plt.figure(figsize=figsize)
     ax_m = fig.add_subplot(1, 3, 1, projection="3d")
     ax_n = fig.add_subplot(1, 3, 2, projection="3d")
     ax_s = fig.add_subplot(1, 3, 3)
-    xy_m = draw_shape(ax_m, analysis.source, w_m, vmin, vmax, cmap, elev, azim, up=up, points=points)
-    images = None if points is None else analysis.map[points]
+    xy_m = draw_shape(ax_m, analysis.source, w_m, vmin, vmax, cmap, elev, azim, up=up, points=marked)
     xy_n = draw_shape(ax_n, analysis.target, w_n, vmin, vmax, cmap, elev, azim, up=up, points=images)
-    if lines and points is not None:
+    if lines and marked is not None:
         join_points(fig, ax_m, xy_m, ax_n, xy_n)
     ax_m.set_title(_plain(_named("source M", analysis.source) + f": {label_m}"), fontsize=10)
     ax_n.set_title(_plain(_named("target N", analysis.target) + f": {label_n}"), fontsize=10)
@@ -326,6 +321,20 @@ def plot_analysis(
         fraction=0.05,
         pad=0.02,
         label=f"w{index + 1} and the source panel, one scale (s{index + 1} = {analysis.singular_values[index]:.3f}, k = {k})",
+    )
+    if path is not None:
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    return fig
+
+
+def _singular_values_only(plt, analysis, index, figsize, path, dpi):
+    """What a figure of a shapeless analysis (a matrix from analyze_fmap) can show: its singular values."""
+    fig, ax = plt.subplots(figsize=(figsize[0] / 2.2, figsize[1]))
+    plot_singular_values(ax, analysis.singular_values, selected=index)
+    ax.set_title(
+        f"singular values at scale k = {analysis.k}\n(no shapes: pass source= and target= to analyze_fmap "
+        "to see the functions)",
+        fontsize=9,
     )
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
@@ -409,11 +418,12 @@ def plot_shapes(
         values.append(v)
     order = list(dict.fromkeys(groups))
     ranges = {g: fixed or shared_range(*[v for v, h in zip(values, groups) if h == g]) for g in order}
-    axes = {g: [] for g in order}
+    axes: dict = {g: [] for g in order}
     azims = _shape_azimuths(panels, values, up, elev) if azim is None else {}
     for i, ((shape, _, title), v, g) in enumerate(zip(panels, values, groups)):
         ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
-        draw_shape(ax, shape, v, *ranges[g], cmap, elev, azims.get(id(shape), azim), zoom, up=up)
+        lo, hi = ranges[g]
+        draw_shape(ax, shape, v, lo, hi, cmap, elev, azims.get(id(shape), azim), zoom, up=up)
         ax.set_title(title, fontsize=10)
         axes[g].append(ax)
     if colorbar:
@@ -494,11 +504,6 @@ def plot_error_curves(
     return fig
 
 
-def score_range(score):
-    """Colour range of a diagnosis score: 0 to at least twice the region level."""
-    return 0.0, max(2.0 * REGION_LEVEL, float(np.percentile(score, 99)))
-
-
 def truth_errors(diagnosis, t_true, mask):
     """Ground-truth error (√area) of the diagnosed map and the vertices it belongs to."""
     return geodesic_error(diagnosis.target, diagnosis.map, t_true, mask=mask, units="sqrt_area")
@@ -556,37 +561,26 @@ def plot_diagnosis(
     # room under the panels for the region lines (one per region shown, and the verdict)
     n_lines = min(len(d.regions), n_regions, len(REGION_PALETTE)) + 1
     fig.subplots_adjust(left=0, right=1, top=0.86, bottom=0.13 + 0.03 * n_lines, wspace=0.02)
-    vmin, vmax = score_range(d.score) if color_range is None else checked_range(color_range)
+    score = score_paint(d, color_range)
+    assert score.range is not None
+    vmin, vmax = score.range
     ax = fig.add_subplot(1, n_panels, 1, projection="3d")
     if azim is None:
         source_azim = facing_azimuth(_plot_coordinates(d.source.vertices, up), d.score, d.source.faces, elev)
-        target_azim = facing_azimuth(_plot_coordinates(d.target.vertices, up), d.pushed_score(), d.target.faces, elev)
+        target_azim = facing_azimuth(_plot_coordinates(d.target.vertices, up), score.target, d.target.faces, elev)
     else:
         source_azim = target_azim = azim
-    draw_shape(ax, d.source, d.score, vmin, vmax, SCORE_CMAP, elev, source_azim, zoom=1.7, up=up)
+    draw_shape(ax, d.source, score.source, vmin, vmax, SCORE_CMAP, elev, source_azim, zoom=1.7, up=up)
     ax.set_title("score on M (high = likely wrong)", fontsize=9)
     sm = plt.cm.ScalarMappable(cmap=SCORE_CMAP, norm=plt.Normalize(vmin, vmax))
     fig.colorbar(sm, ax=ax, orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="score")
     shown = min(len(d.regions), n_regions, len(REGION_PALETTE))
-    target_labels = d.target_labels(shown)
+    regions = regions_paint(d, shown)
     ax = fig.add_subplot(1, n_panels, 2, projection="3d")
-    draw_shape(
-        ax,
-        d.source,
-        None,
-        0,
-        1,
-        colors=region_rgb(d.region_labels, shown),
-        elev=elev,
-        azim=source_azim,
-        zoom=1.7,
-        up=up,
-    )
+    draw_shape(ax, d.source, None, 0, 1, colors=regions.source_rgb, elev=elev, azim=source_azim, zoom=1.7, up=up)
     ax.set_title(f"{len(d.regions)} problem region(s) on M", fontsize=9)
     ax = fig.add_subplot(1, n_panels, 3, projection="3d")
-    draw_shape(
-        ax, d.target, None, 0, 1, colors=region_rgb(target_labels, shown), elev=elev, azim=target_azim, zoom=1.7, up=up
-    )
+    draw_shape(ax, d.target, None, 0, 1, colors=regions.target_rgb, elev=elev, azim=target_azim, zoom=1.7, up=up)
     ax.set_title("where they go on N (same colours)", fontsize=9)
     lines = [
         f"region {i + 1}: {100 * r.area_fraction:.1f}% of M, score {r.mean_score:.1f}, {r.dominant}"

@@ -1,9 +1,11 @@
-"""What the inspectors share: traits bound to controls, one redraw path, the picture.
+"""What the inspectors' views share: controls bound to traits, the redraw, the picture.
 
-Each inspector is an ``ipywidgets.VBox`` whose state is traits. The controls
-are views of those traits, bound both ways (:meth:`Inspector._bind`), and every
-change goes through one path (:meth:`Inspector._on_state`), which redraws only
-what the changed traits affect. A value a trait cannot take raises a one-line
+Each inspector is a model of :mod:`mapwidget.viz.model` (its state, as traits,
+and what derives from it) shown by views: the controls, bound both ways to
+the traits (:meth:`Inspector._bind`), the 3D scenes, readouts, plots and the
+picture in the display bundle. Every change reaches the views once, with the
+set of traits it changed (:meth:`mapwidget.viz.model.Model.add_view`), and they
+redraw only what those affect. A value a trait cannot take raises a one-line
 ``TraitError`` naming the allowed values, and nothing changes; the same value
 chosen in a control shows that line in the widget and puts the control back.
 """
@@ -13,15 +15,14 @@ from __future__ import annotations
 import html
 import io
 import traceback
+from contextlib import contextmanager
 
 import ipywidgets as w
-from traitlets import TraitError, validate
 
-from .colors import checked_range
 from .deps import require
 from .plot import colorbar_png
 
-__all__ = ["Inspector", "ColorBar", "CMAPS", "plot_layout", "one_of"]
+__all__ = ["Inspector", "ColorBar", "CMAPS", "plot_layout"]
 
 #: Colour maps offered by the "colours" menus (any matplotlib name can be set).
 CMAPS = ("RdBu_r", "coolwarm", "viridis", "magma", "PiYG")
@@ -34,29 +35,6 @@ def plot_layout():
     stretched the plot vertically next to the taller control column.
     """
     return w.Layout(width="360px", height="260px", align_self="flex-start", object_fit="contain")
-
-
-def one_of(name, value, allowed):
-    if value not in allowed:
-        raise TraitError(f"{name} must be one of {', '.join(map(repr, allowed))}; got {value!r}")
-    return value
-
-
-def _checked_cmap(value):
-    from matplotlib import colormaps
-
-    if value not in colormaps:
-        raise TraitError(f"cmap must be a matplotlib colour map name such as 'RdBu_r' or 'viridis'; got {value!r}")
-    return value
-
-
-def _checked_color_range(value):
-    if value is None:
-        return None
-    try:
-        return checked_range(value)
-    except (TypeError, ValueError) as exc:
-        raise TraitError(f"color_range must be None (automatic) or (low, high) with low < high; got {value!r}") from exc
 
 
 class ColorBar(w.HBox):
@@ -87,92 +65,57 @@ class ColorBar(w.HBox):
 
 
 class Inspector:
-    """What the inspectors share: traits bound to controls, one redraw path, the picture.
+    """What the inspectors' views share: controls bound to the model's traits, the status line, the picture.
 
-    A subclass lists its state traits in ``_STATE`` and implements
-    ``_consequences(name)`` (model updates a change implies, which may set
-    other traits) and ``_draw(names)`` (the picture, for the set of changed
-    traits).
+    Mixed into a model of :mod:`mapwidget.viz.model` and an ``ipywidgets.VBox``:
+    the model holds the state, and :meth:`_start` registers :meth:`_render`
+    as its view, which syncs the controls of the changed traits and calls the
+    subclass's ``_draw(names)``. An error while drawing is shown in the status
+    line, and the widget stays usable.
     """
-
-    _STATE = ()
 
     #: Resolution of the picture in the display bundle (dots per inch of the static figure).
     snapshot_dpi = 72
 
-    # -- validation shared by the inspectors that have these traits -------------------------
-    @validate("index")
-    def _valid_index(self, proposal):
-        v, k = proposal["value"], self._scale()
-        if self._ready and not 1 <= v <= k:
-            raise TraitError(f"index must be in 1..{k} (the scale k = {k}); got {v}")
-        return v
-
-    @validate("end")
-    def _valid_end(self, proposal):
-        return one_of("end", proposal["value"], ("stretch", "shrink"))
-
-    @validate("cmap")
-    def _valid_cmap(self, proposal):
-        return _checked_cmap(proposal["value"])
-
-    @validate("color_range")
-    def _valid_color_range(self, proposal):
-        return _checked_color_range(proposal["value"])
-
-    def _scale(self):
-        """The k that bounds ``index``: the trait's own value, so that inside
-        ``hold_trait_notifications`` a new ``k`` and ``index`` are checked together."""
-        return self.k
+    status: w.HTML
 
     def _start(self):
-        """Set up the redraw path; call after the traits hold their first values."""
-        self._dirty = set()
-        self._busy = False
-        self._ready = True
-        self.observe(self._on_state, names=list(self._STATE))
-        self._redraw(set(self._STATE))
+        """Draw everything once and follow the model; call after the views are built."""
+        self._syncing_control = False
+        if not hasattr(self, "_controls"):
+            self._controls = {}
+        self.add_view(self._render)
+        self._render(set(self.STATE))
 
-    def _on_state(self, change):
-        name = change["name"]
-        outer = not self._busy
-        self._busy = True
-        try:
-            self._dirty.add(name)
-            self._consequences(name)
+    def _render(self, names):
+        for name in names:
             self._sync_control(name)
-            if outer:
-                dirty, self._dirty = self._dirty, set()
-                self._redraw(dirty)
-        finally:
-            if outer:
-                self._busy = False
-
-    def _redraw(self, names):
         try:
             self._draw(names)
             self.status.value = ""
         except Exception as exc:  # shown to the user, widget stays usable
             self._show_error(exc)
 
-    def _consequences(self, name):
-        if name == "cmap" and getattr(self, "cmap_menu", None) is not None:
-            self._offer(self.cmap_menu, self.cmap)
-
-    def _offer(self, menu, value):
-        """Add ``value`` to a menu's options (a colour map set from Python)."""
-        if value not in menu.options:
-            self._syncing_control = True
-            try:
-                menu.options = [*menu.options, value]
-            finally:
-                self._syncing_control = False
-
     def _show_error(self, exc):
         detail = html.escape("".join(traceback.format_exception_only(type(exc), exc)).strip())
         self.status.value = f"<div style='color:#b00020'><b>error:</b> {detail}</div>"
 
     # -- controls as views of traits ----------------------------------------------------
+    @contextmanager
+    def _quiet_controls(self):
+        """Write controls without their writes coming back as user input."""
+        self._syncing_control = True
+        try:
+            yield
+        finally:
+            self._syncing_control = False
+
+    def _offer(self, menu, value):
+        """Add ``value`` to a menu's options (a colour map set from Python)."""
+        if value not in menu.options:
+            with self._quiet_controls():
+                menu.options = [*menu.options, value]
+
     def _bind(self, name, control, to_control=None, from_control=None):
         """Bind ``control.value`` to trait ``name`` both ways.
 
@@ -181,11 +124,13 @@ class Inspector:
         """
         to_control = to_control or (lambda v: v)
         from_control = from_control or (lambda v: v)
-        self._controls = getattr(self, "_controls", {})
+        if not hasattr(self, "_controls"):
+            self._controls = {}
+            self._syncing_control = False
         self._controls[name] = (control, to_control)
 
         def from_ui(change):
-            if getattr(self, "_syncing_control", False):
+            if self._syncing_control:
                 return
             try:
                 setattr(self, name, from_control(change["new"]))
@@ -196,16 +141,15 @@ class Inspector:
         control.observe(from_ui, names="value")
 
     def _sync_control(self, name):
-        if name not in getattr(self, "_controls", {}):
+        if name not in self._controls:
             return
         control, to_control = self._controls[name]
         value = to_control(getattr(self, name))
+        if name == "cmap":
+            self._offer(control, value)
         if control.value != value:
-            self._syncing_control = True
-            try:
+            with self._quiet_controls():
                 control.value = value
-            finally:
-                self._syncing_control = False
 
     # -- the picture ----------------------------------------------------------------------
     def _repr_mimebundle_(self, **kwargs):
@@ -216,6 +160,10 @@ class Inspector:
         bundle["text/plain"] = repr(self)
         bundle["image/png"] = self.snapshot_png()
         return bundle
+
+    def _snapshot_figure(self):
+        """The current view as a matplotlib figure (each inspector draws its own)."""
+        raise NotImplementedError
 
     def snapshot_png(self) -> bytes:
         """PNG bytes of the current view as a static figure."""

@@ -1,0 +1,263 @@
+"""What each view paints on which shape: the one place for display rules.
+
+Every picture of a map (the static figures, the three inspectors, the offline
+HTML page, the PLY and polyscope exports) asks this module what to paint, so
+that they all show the same values for one analysis and one view:
+
+=============== ======================================== ==========================================
+view            source M                                 target N
+=============== ======================================== ==========================================
+indicator i,    ``w_i ∘ T``, the exact pull-back         ``w_i = Φ_N V_i``
+s_i >= 1
+indicator i,    ``Φ_M U_i``, the smooth counterpart:      ``w_i``
+s_i < 1         ``w_i ∘ T`` is near 0 wherever nothing
+                maps, so the source would look empty
+global          XYZ of ``T(x)`` as RGB                    XYZ as RGB (paper Fig. 2b)
+regions         the diagnosis regions, one colour each    their images, in the same colours
+score           the diagnosis score                      the mean score of the vertices mapped there
+error           the true geodesic error (√area)          grey
+=============== ======================================== ==========================================
+
+Both indicator functions are unit-norm, so one colour range serves both
+shapes: :func:`mapwidget.viz.colors.shared_range` over both (symmetric about 0
+for signed values) unless a ``color_range`` is fixed. Without a point map (an
+:func:`mapwidget.analyze_fmap` result) the source shows the projection
+``Φ_M C V_i`` at the stretch end.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis import CollectionAnalysis, MapAnalysis
+from ..diagnosis import REGION_LEVEL, MapDiagnosis
+from ..shape import Shape
+from .colors import (
+    DEFAULT_CMAP,
+    REGION_PALETTE,
+    SCORE_CMAP,
+    checked_range,
+    region_rgb,
+    shared_range,
+    to_rgb,
+    xyz_colors,
+)
+
+__all__ = [
+    "Paint",
+    "indicator_paint",
+    "indicator_position",
+    "joint_paint",
+    "global_paint",
+    "regions_paint",
+    "score_paint",
+    "error_paint",
+    "score_range",
+    "needs_shapes",
+]
+
+#: Grey of a shape that a view leaves uncoloured (the target in the error view).
+GREY = 0.85
+
+
+@dataclass(frozen=True)
+class Paint:
+    """What one view paints: per-vertex values under a colour map, or RGB directly.
+
+    Attributes
+    ----------
+    source, target : (n,) ndarray or None
+        Values on M and on N (None where the view paints RGB).
+    source_rgb, target_rgb : (n, 3) float32 ndarray or None
+        Colours on M and on N for categorical views (regions, global).
+    cmap : str or None
+    range : (float, float) or None
+        The one colour range of both shapes.
+    source_label, target_label : str
+        What each shape shows (plain text, names not escaped).
+    bar_label : str
+        What the colour bar says.
+    """
+
+    source: np.ndarray | None
+    target: np.ndarray | None
+    source_rgb: np.ndarray | None = None
+    target_rgb: np.ndarray | None = None
+    cmap: str | None = None
+    range: tuple[float, float] | None = None
+    source_label: str = ""
+    target_label: str = ""
+    bar_label: str = ""
+
+    def colors(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(source_rgb, target_rgb)``, (n, 3) float32 in [0, 1]."""
+        return self._rgb(self.source, self.source_rgb), self._rgb(self.target, self.target_rgb)
+
+    def _rgb(self, values, rgb):
+        if rgb is not None:
+            return rgb
+        assert values is not None and self.range is not None
+        return to_rgb(values, *self.range, self.cmap or DEFAULT_CMAP)
+
+
+def needs_shapes(analysis: MapAnalysis, what: str) -> tuple[Shape, Shape]:
+    """The analysis' ``(source, target)``, or one line when ``what`` needs shapes that a matrix-only analysis lacks."""
+    if analysis.source is None or analysis.target is None:
+        raise ValueError(
+            f"{what} draws functions on the shapes, but this analysis has none (a functional map given as a "
+            "matrix): pass source= and target= to analyze_fmap, or plot_singular_values(ax, analysis.singular_values)"
+        )
+    return analysis.source, analysis.target
+
+
+def indicator_position(analysis: MapAnalysis, index: int) -> int:
+    """``index`` (0 = strongest stretch, -1 = strongest shrink) as a position in 0..k-1, or a ValueError.
+
+    Worded like :meth:`mapwidget.MapAnalysis.indicators`, which refuses the same values.
+    """
+    k = analysis.k
+    if isinstance(index, (bool, np.bool_)) or not isinstance(index, (int, np.integer)):
+        raise ValueError(f"index must be an integer in -{k}..{k - 1} (k={k}), got {index!r}")
+    if not -k <= int(index) < k:
+        raise ValueError(f"indices must lie in -{k}..{k - 1} (k={k}), got {index!r}")
+    return int(index) % k
+
+
+def indicator_paint(
+    analysis: MapAnalysis,
+    index: int,
+    *,
+    cmap: str = DEFAULT_CMAP,
+    color_range: tuple[float, float] | None = None,
+) -> Paint:
+    """Indicator ``index`` of ``analysis`` on both shapes (the table in :mod:`mapwidget.viz.display`).
+
+    Parameters
+    ----------
+    analysis : MapAnalysis
+    index : int
+        0 is the strongest stretch, -1 the strongest shrink.
+    cmap : str
+    color_range : (float, float), optional
+        A fixed range; default the shared range of both shapes.
+    """
+    j = indicator_position(analysis, index)
+    shown = analysis.indicators(j)
+    s = float(analysis.singular_values[j])
+    label = f"w{j + 1}"
+    if s >= 1:
+        source, source_label = shown.source_functions[:, 0], f"{label}∘T"
+        if analysis.map is None:
+            source_label = f"Φ_M C V{j + 1} (projection of {label}∘T)"
+    else:
+        source = analysis.source_basis.eigenvectors @ analysis.U[:, j]
+        source_label = f"Φ_M U{j + 1} (smooth counterpart of {label}∘T)"
+    target = shown.target_functions[:, 0]
+    lo, hi = shared_range(source, target) if color_range is None else checked_range(color_range)
+    energy = ", Dirichlet energy ratio" if analysis.operator == "conformal" else ""
+    return Paint(
+        source,
+        target,
+        cmap=cmap,
+        range=(lo, hi),
+        source_label=source_label,
+        target_label=label,
+        bar_label=f"{label} on N and {source_label} on M, one scale (s{j + 1} = {s:.3f}, k = {analysis.k}{energy}"
+        + ("" if color_range is None else ", fixed range")
+        + ")",
+    )
+
+
+def joint_paint(
+    collection: CollectionAnalysis,
+    function: int,
+    map_index: int,
+    *,
+    cmap: str = DEFAULT_CMAP,
+    color_range: tuple[float, float] | None = None,
+) -> Paint:
+    """Joint function ``w_j`` of a collection on the target and ``w_j ∘ T_i`` on map i's source (paper §5.1)."""
+    j, i = int(function), int(map_index)
+    target = collection.target_functions[:, j]
+    source = target[collection.maps[i]]
+    lo, hi = shared_range(source, target) if color_range is None else checked_range(color_range)
+    return Paint(
+        source,
+        target,
+        cmap=cmap,
+        range=(lo, hi),
+        source_label=f"map {i}: w{j + 1}∘T",
+        target_label=f"target: joint function w{j + 1} (s = {collection.singular_values[j]:.3f})",
+        bar_label=f"w{j + 1} on the target and w{j + 1}∘T on map {i}'s source, one scale"
+        + ("" if color_range is None else " (fixed range)"),
+    )
+
+
+def global_paint(analysis: MapAnalysis) -> Paint:
+    """The classic colour transfer (paper Fig. 2b): target XYZ as RGB, pulled back to the source."""
+    if analysis.map is None or analysis.target is None:
+        raise ValueError("the global view needs the point map and the target shape (an analysis from analyze_map)")
+    source_rgb, target_rgb = xyz_colors(analysis.target.vertices, analysis.map)
+    return Paint(
+        None,
+        None,
+        source_rgb,
+        target_rgb,
+        source_label="XYZ of T(x)",
+        target_label="XYZ",
+        bar_label="global view: target XYZ as RGB, pulled back to the source",
+    )
+
+
+def regions_paint(diagnosis: MapDiagnosis, n_regions: int = len(REGION_PALETTE)) -> Paint:
+    """The diagnosis regions on M in distinct colours and their images on N in the same colours.
+
+    At most the palette's 9 regions are coloured; the rest are grey.
+    """
+    shown = min(len(diagnosis.regions), int(n_regions), len(REGION_PALETTE))
+    return Paint(
+        None,
+        None,
+        region_rgb(diagnosis.region_labels, shown),
+        region_rgb(diagnosis.target_labels(shown), shown),
+        source_label=f"{len(diagnosis.regions)} problem region(s)",
+        target_label="where they go (same colours)",
+        bar_label="regions in distinct colours; their images on N in the same colours",
+    )
+
+
+def score_range(score: np.ndarray) -> tuple[float, float]:
+    """Colour range of a diagnosis score: 0 to at least twice the region level."""
+    return 0.0, max(2.0 * REGION_LEVEL, float(np.percentile(score, 99)))
+
+
+def score_paint(diagnosis: MapDiagnosis, color_range: tuple[float, float] | None = None) -> Paint:
+    """The diagnosis score on M; on N the mean score of the source vertices mapped to each vertex."""
+    lo, hi = score_range(diagnosis.score) if color_range is None else checked_range(color_range)
+    return Paint(
+        diagnosis.score,
+        diagnosis.pushed_score(),
+        cmap=SCORE_CMAP,
+        range=(lo, hi),
+        source_label="score (high = likely wrong)",
+        target_label="mean score of the vertices mapped there",
+        bar_label="diagnosis score (high = likely wrong); N: mean over the vertices mapped there",
+    )
+
+
+def error_paint(errors: np.ndarray, n_target: int, known: int) -> Paint:
+    """The true geodesic error on M (each vertex showing its nearest known vertex's), N grey."""
+    hi = max(0.1, float(np.percentile(errors, 95)))
+    return Paint(
+        np.asarray(errors, dtype=np.float64),
+        None,
+        None,
+        np.full((n_target, 3), GREY, dtype=np.float32),
+        cmap=SCORE_CMAP,
+        range=(0.0, hi),
+        source_label="true geodesic error / √area",
+        target_label="",
+        bar_label=f"true geodesic error / √area ({known} known vertices; others show the nearest one's)",
+    )

@@ -1,0 +1,438 @@
+"""The inspectors' state: traits and what derives from them, with no widgets in it.
+
+Each inspector is a model of this module and a set of views that observe it
+(:mod:`mapwidget.viz.inspector`, :mod:`mapwidget.viz.compare`,
+:mod:`mapwidget.viz.collection`). A model can be made and driven without a
+front end (the tests do, and so would another renderer): set a trait and the
+derived state follows; a value a trait cannot take raises a one-line
+``TraitError`` naming the allowed values, and nothing changes.
+
+What the inspectors share lives in the base classes: :class:`ColourState`
+(``cmap``, ``color_range``) and :class:`SelectionState` (``index``, ``end``, the
+position they name). What each shows is decided by
+:mod:`mapwidget.viz.display`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from traitlets import Bool, HasTraits, Int, List, TraitError, Tuple, Unicode, validate
+from traitlets import Float as FloatTrait
+
+from ..analysis import OPERATORS, MapAnalysis
+from ..config import overriding
+from ..correspondence import Correspondence
+from ..diagnosis import MapDiagnosis
+from ..measures import MEASURES
+from ..metrics import geodesic_error
+from ..nearest import nearest_neighbors
+from ..spec import SpectralSpec
+from .camera import checked_up, up_axis
+from .colors import DEFAULT_CMAP, checked_range
+from .display import Paint, error_paint, global_paint, indicator_paint, needs_shapes, regions_paint, score_paint
+
+__all__ = ["Model", "ColourState", "SelectionState", "MapModel", "one_of", "VIEWS"]
+
+#: Every view an inspector of one map can show (see :mod:`mapwidget.viz.display`).
+VIEWS = ("indicators", "regions", "score", "error")
+
+
+def one_of(name, value, allowed):
+    """``value``, or a one-line TraitError naming the allowed values."""
+    if value not in allowed:
+        raise TraitError(f"{name} must be one of {', '.join(map(repr, allowed))}; got {value!r}")
+    return value
+
+
+class Model(HasTraits):
+    """State traits with one path for a change: its consequences, then each view once.
+
+    A subclass lists its state traits in ``STATE`` and implements
+    :meth:`_consequences` (what a change implies for the derived state; it may
+    set other traits). Views register with :meth:`add_view` a callback that
+    receives the set of traits that changed: a change that sets others (a new
+    ``k`` clamping ``index``) reaches every view once, with all of them.
+    """
+
+    STATE: tuple[str, ...] = ()
+    _ready = False
+
+    def _start_state(self) -> None:
+        """Open the change path; call once the traits hold their first values."""
+        self._dirty: set[str] = set()
+        self._busy = False
+        self._views: list = []
+        self.observe(self._on_state, names=list(self.STATE))
+        self._ready = True
+
+    def add_view(self, callback) -> None:
+        """Call ``callback(changed_names)`` after every change of the state (and its consequences)."""
+        self._views.append(callback)
+
+    def _on_state(self, change) -> None:
+        name = change["name"]
+        outer = not self._busy
+        self._busy = True
+        try:
+            self._dirty.add(name)
+            self._consequences(name)
+            if outer:
+                dirty, self._dirty = self._dirty, set()
+                for view in self._views:
+                    view(dirty)
+        finally:
+            if outer:
+                self._busy = False
+
+    def _consequences(self, name: str) -> None:
+        """What a change of ``name`` implies for the derived state (nothing by default)."""
+
+
+class ColourState(Model):
+    """``cmap`` and ``color_range``: the colours of the indicator values."""
+
+    cmap = Unicode(DEFAULT_CMAP, help="any matplotlib colour map name").tag(sync=True)
+    color_range = Tuple(FloatTrait(), FloatTrait(), default_value=None, allow_none=True).tag(sync=True)
+
+    @validate("cmap")
+    def _valid_cmap(self, proposal):
+        from matplotlib import colormaps  # noqa: PLC0415  (matplotlib is a core dependency, imported on first use)
+
+        value = proposal["value"]
+        if value not in colormaps:
+            raise TraitError(f"cmap must be a matplotlib colour map name such as 'RdBu_r' or 'viridis'; got {value!r}")
+        return value
+
+    @validate("color_range")
+    def _valid_color_range(self, proposal):
+        value = proposal["value"]
+        if value is None:
+            return None
+        try:
+            return checked_range(value)
+        except (TypeError, ValueError) as exc:
+            raise TraitError(
+                f"color_range must be None (automatic) or (low, high) with low < high; got {value!r}"
+            ) from exc
+
+
+class SelectionState(ColourState):
+    """``index`` from an ``end``: which indicator is shown, at a scale :meth:`_scale`."""
+
+    index = Int(1, help="position of the shown indicator from the end, 1..k").tag(sync=True)
+    end = Unicode("stretch", help="'stretch' or 'shrink'").tag(sync=True)
+
+    def _scale(self) -> int:
+        """The k that bounds ``index``."""
+        raise NotImplementedError
+
+    @validate("index")
+    def _valid_index(self, proposal):
+        v, k = proposal["value"], self._scale()
+        if self._ready and not 1 <= v <= k:
+            raise TraitError(f"index must be in 1..{k} (the scale k = {k}); got {v}")
+        return v
+
+    @validate("end")
+    def _valid_end(self, proposal):
+        return one_of("end", proposal["value"], ("stretch", "shrink"))
+
+    def position(self, k: int) -> int:
+        """The shown indicator's position in the descending singular values (0-based), at scale k."""
+        i = self.index - 1
+        return i if self.end == "stretch" else k - 1 - i
+
+
+def _checked_vertex(name, value, n):
+    if value is not None and not 0 <= value < n:
+        raise TraitError(f"{name} must be a source vertex in 0..{n - 1} (or None); got {value}")
+    return value
+
+
+class MapModel(SelectionState):
+    """The state of an inspector of one map ``T: M → N``, and what derives from it.
+
+    Parameters
+    ----------
+    source : Shape-like or MapAnalysis
+        M, or a finished analysis (then ``target`` and ``t`` are not given).
+    target : Shape-like, optional
+    t : (n_source,) int array, optional
+    k : int
+        Initial scale.
+    k_max : int, optional
+        Largest scale (the bases are solved once for it); default ``max(k, 60)``.
+    measure : str, array or tuple
+        As in :func:`mapwidget.analyze_map`.
+    operator : {"area", "conformal"}
+    diagnosis : MapDiagnosis, optional
+        A diagnosis of this map; otherwise made the first time a view needs it.
+    t_true, mask : (n_source,) ndarray, optional
+        Ground truth: adds the ``"error"`` view.
+    up : str, optional
+        The shapes' up axis; default detected from both.
+    landmarks : sequence of int
+    **options
+        ``k_source``, ``normalize``, ``hks_time``, ``solver`` (the analysis),
+        ``cache``, ``progress`` (how to run its solves).
+
+    Attributes
+    ----------
+    analysis : MapAnalysis
+        The analysis at the current scale: ``full.with_options(k=k)``, so its
+        numbers are those of ``analyze_map`` at that ``k``.
+    full : MapAnalysis
+        The analysis at the largest scale, for the current measure and operator.
+    correspondence : Correspondence or None
+    views, measures : tuple of str
+    up : str
+    """
+
+    k = Int(30, help="the scale").tag(sync=True)
+    measure = Unicode("area").tag(sync=True)
+    operator = Unicode("area").tag(sync=True)
+    global_view = Bool(False).tag(sync=True)
+    linked = Bool(True).tag(sync=True)
+    selected_vertex = Int(None, allow_none=True).tag(sync=True)
+    landmarks = List(Int()).tag(sync=True)
+    lines = Bool(False).tag(sync=True)
+    wireframe = Bool(False).tag(sync=True)
+    view = Unicode("indicators").tag(sync=True)
+
+    #: The state traits, in the order the inspector lists them.
+    STATE = (
+        "index",
+        "end",
+        "k",
+        "measure",
+        "operator",
+        "cmap",
+        "color_range",
+        "global_view",
+        "linked",
+        "selected_vertex",
+        "landmarks",
+        "lines",
+        "wireframe",
+        "view",
+    )
+    #: What the colours depend on; the singular-value plot; the readout.
+    COLOURS = frozenset({"index", "end", "k", "measure", "operator", "cmap", "color_range", "global_view", "view"})
+    PLOT = frozenset({"index", "end", "k", "measure", "operator", "view"})
+    READOUT = COLOURS | {"selected_vertex"}
+
+    def __init__(
+        self,
+        source: Any,
+        target: Any = None,
+        t: Any = None,
+        k: int = 30,
+        k_max: int | None = None,
+        measure: Any = "area",
+        *,
+        operator: str = "area",
+        diagnosis: MapDiagnosis | None = None,
+        t_true: Any = None,
+        mask: Any = None,
+        up: str | None = None,
+        landmarks: Any = (),
+        cmap: str = DEFAULT_CMAP,
+        **options: Any,
+    ):
+        self._ready = False
+        run = {name: options.pop(name) for name in ("cache", "progress") if name in options}
+        self._run = {"cache": run.get("cache", True), "progress": run.get("progress")}
+        k_source = options.pop("k_source", None)
+        if diagnosis is not None and not isinstance(diagnosis, MapDiagnosis):
+            raise TypeError(
+                f"diagnosis must be a MapDiagnosis (from mapwidget.diagnose_map), got {type(diagnosis).__name__}"
+            )
+        if isinstance(source, MapAnalysis):
+            needs_shapes(source, "MapInspector")
+            full = source
+            k = source.k
+            spec = source.spec
+        else:
+            if target is None or t is None:
+                raise TypeError(
+                    "MapInspector(source, target, t, ...) needs the target shape and the map, or a MapAnalysis"
+                )
+            spec = SpectralSpec(measure, **options)
+            k_max = max(k, 60) if k_max is None else int(k_max)
+            with overriding(**self._run):
+                pair = Correspondence(source, target, t)
+                full = pair.analyze(k_max, k_source=k_source, operator=operator, spec=spec)
+        if diagnosis is not None and (
+            full.map is None or diagnosis.map.shape != full.map.shape or np.any(diagnosis.map != full.map)
+        ):
+            raise ValueError("diagnosis was made for another map than the inspector's")
+        self.full = full
+        #: The two shapes (every analysis of the inspector is of these).
+        self.source, self.target = needs_shapes(full, "MapInspector")
+        self.diagnosis = diagnosis
+        self._next_full: MapAnalysis | None = None
+        self._truth_error = None
+        self._truth_known = 0
+        if t_true is not None:
+            if full.map is None:
+                raise ValueError("the error view needs the point map; this analysis was made from a matrix")
+            err, idx = geodesic_error(self.target, full.map, t_true, mask=mask, units="sqrt_area")
+            # unknown vertices show their nearest known vertex's error (a display choice, said in the label)
+            src = self.source.vertices
+            self._truth_error = err[nearest_neighbors(src[idx], src)]
+            self._truth_known = idx.size
+        # the analysis' own measure: a name, or "custom" for an array or a (source, target) pair
+        label = spec.measure if spec is not None and isinstance(spec.measure, str) else "custom"
+        self._own_spec = spec
+        self.measures = tuple(MEASURES) + (() if label in MEASURES else ("custom",))
+        if full.map is None:  # a functional map given as a matrix: no point map to diagnose or transfer
+            self.views: tuple[str, ...] = ("indicators",)
+        else:
+            self.views = ("indicators", "regions", "score") + (("error",) if t_true is not None else ())
+        self.analysis = self._at(full, min(k, full.max_k))
+        self.up = up_axis(self.source, self.target) if up is None else checked_up(up)
+        super().__init__(
+            k=self.analysis.k,
+            measure=label,
+            operator=full.operator,
+            cmap=cmap,
+            landmarks=[int(x) for x in landmarks],
+        )
+        self._start_state()
+
+    @staticmethod
+    def _at(full: MapAnalysis, k: int) -> MapAnalysis:
+        return full.with_options(k=k)
+
+    @property
+    def correspondence(self) -> Correspondence | None:
+        return self.full.correspondence
+
+    @property
+    def max_k(self) -> int:
+        return self.full.max_k
+
+    @property
+    def selected_index(self) -> int:
+        """Position of the shown singular vector in the descending order (0-based)."""
+        return self.position(self.analysis.k)
+
+    def _scale(self) -> int:
+        # the trait's own value, so that inside hold_trait_notifications a new k and index are checked together
+        return self.k
+
+    # -- validation: a bad value raises one line and changes nothing -------------------------
+    @validate("k")
+    def _valid_k(self, proposal):
+        v = proposal["value"]
+        if self._ready and not 2 <= v <= self.full.max_k:
+            raise TraitError(
+                f"k must be in 2..{self.full.max_k} (the largest scale solved; make the inspector with a "
+                f"larger k_max= for more); got {v}"
+            )
+        return v
+
+    @validate("measure", "operator")
+    def _valid_analysis(self, proposal):
+        # The new analysis is made here, so that a failure leaves the old one in place;
+        # only a value that really changes re-solves.
+        name, v = proposal["trait"].name, proposal["value"]
+        if not self._ready or v == getattr(self, name):
+            return v
+        measure, operator = (v, self.operator) if name == "measure" else (self.measure, v)
+        one_of("measure", measure, self.measures)
+        one_of("operator", operator, tuple(OPERATORS))
+        if self.full.map is None or self.full.spec is None:
+            raise TraitError(
+                f"{name} cannot change: this analysis has no point map and spectral spec to solve again "
+                "(a functional map given as a matrix)"
+            )
+        spec = self._own_spec if measure == "custom" else self.full.spec.replace(measure=measure)
+        with overriding(**self._run):
+            self._next_full = self.full.with_options(k=self.full.max_k, operator=operator, **_spec_fields(spec))
+        return v
+
+    @validate("global_view")
+    def _valid_global(self, proposal):
+        if proposal["value"] and self.full.map is None:
+            raise TraitError("the global view needs the point map; this analysis was made from a matrix")
+        return proposal["value"]
+
+    @validate("selected_vertex")
+    def _valid_vertex(self, proposal):
+        return _checked_vertex("selected_vertex", proposal["value"], self.source.n_vertices)
+
+    @validate("landmarks")
+    def _valid_landmarks(self, proposal):
+        n = self.source.n_vertices
+        bad = [x for x in proposal["value"] if not 0 <= x < n]
+        if bad:
+            raise TraitError(f"landmarks must be source vertices in 0..{n - 1}; got {bad[:5]}")
+        return list(proposal["value"])
+
+    @validate("view")
+    def _valid_view(self, proposal):
+        return one_of("view", proposal["value"], self.views)
+
+    # -- what a change implies -----------------------------------------------------------
+    def _consequences(self, name: str) -> None:
+        if name in ("measure", "operator") and self._next_full is not None:
+            self.full, self._next_full = self._next_full, None
+            if self.k > self.full.max_k:
+                self.k = self.full.max_k  # makes the analysis at the new scale
+            else:
+                self.analysis = self._at(self.full, self.k)
+        elif name == "k":
+            if self.analysis.k != self.k:
+                self.analysis = self._at(self.full, self.k)
+            if self.index > self.analysis.k:
+                self.index = self.analysis.k
+
+    # -- derived --------------------------------------------------------------------------
+    def diagnosed(self) -> MapDiagnosis:
+        """The diagnosis of the map (made once, on first use, from the inspector's correspondence)."""
+        if self.diagnosis is None:
+            pair = self.full.correspondence
+            if pair is None:
+                pair = Correspondence(*self.full.pair("a diagnosis"))
+            with overriding(cache=self._run["cache"], progress=False):
+                self.diagnosis = pair.diagnose()
+        return self.diagnosis
+
+    def paint(self) -> Paint:
+        """What the current view paints on both shapes (:mod:`mapwidget.viz.display`)."""
+        if self.view == "regions":
+            return regions_paint(self.diagnosed())
+        if self.view == "score":
+            return score_paint(self.diagnosed())
+        if self.view == "error":
+            assert self._truth_error is not None  # the view exists only with a ground truth
+            return error_paint(self._truth_error, self.target.n_vertices, self._truth_known)
+        if self.global_view:
+            return global_paint(self.analysis)
+        return indicator_paint(self.analysis, self.selected_index, cmap=self.cmap, color_range=self.color_range)
+
+    def current_values(self) -> tuple[np.ndarray, np.ndarray]:
+        """(values on M, w on N) of the shown indicator (see :func:`mapwidget.viz.display.indicator_paint`)."""
+        p = indicator_paint(self.analysis, self.selected_index)
+        assert p.source is not None and p.target is not None
+        return p.source, p.target
+
+    def marked(self) -> list[int] | None:
+        """The landmarks and the picked vertex, for pictures."""
+        marked = list(self.landmarks)
+        if self.selected_vertex is not None and self.selected_vertex not in marked:
+            marked.append(self.selected_vertex)
+        return marked or None
+
+    def image_of(self, vertices) -> np.ndarray | None:
+        """The images ``T(x)`` of source vertices (None without a point map)."""
+        if self.full.map is None:
+            return None
+        return self.full.map[np.asarray(vertices, dtype=np.int64)]
+
+
+def _spec_fields(spec: SpectralSpec) -> dict:
+    return {"measure": spec.measures, "normalize": spec.normalize, "hks_time": spec.hks_time, "solver": spec.solver}
