@@ -29,6 +29,7 @@ __all__ = [
     "CollectionAnalysis",
     "default_k_source",
     "checked_k",
+    "checked_positions",
     "OPERATORS",
     "CONVENTIONS",
     "DEFAULT_RANKS",
@@ -60,6 +61,27 @@ def checked_k(k: int, target: Shape | LaplaceBasis, extra: int = 0) -> int:
             f"k={k} but the target has only {target.n_vertices} vertices; use k <= {target.n_vertices - 1 - extra}"
         )
     return k
+
+
+def checked_positions(indices: int | ArrayLike, k: int) -> np.ndarray:
+    """Indicator positions as 0..k-1, or one ValueError, worded the same wherever an indicator is chosen.
+
+    0 is the strongest stretch, -1 the strongest shrink; ``analysis.indicators``,
+    ``plot_analysis(index=)``, ``save_html``, ``save_ply`` and ``mapwidget analyze
+    --index`` all refuse a position outside ``-k..k-1`` with this message.
+    """
+    idx = np.atleast_1d(np.asarray(indices))
+    if idx.dtype.kind not in "iu" or idx.ndim != 1:
+        raise ValueError(
+            f"an indicator position is an integer (0 = strongest stretch, -1 = strongest shrink), got {indices!r}"
+        )
+    bad = idx[(idx < -k) | (idx >= k)]
+    if bad.size:
+        raise ValueError(
+            f"indicator {int(bad[0])} does not exist at the scale k = {k}: positions are 0..{k - 1} "
+            f"from the strongest stretch, or -1..-{k} from the strongest shrink"
+        )
+    return idx.astype(np.int64) % k
 
 
 @dataclass(frozen=True)
@@ -260,10 +282,7 @@ class MapAnalysis:
         -------
         Indicators
         """
-        idx = np.atleast_1d(np.asarray(indices, dtype=np.int64))
-        if np.any((idx < -self.k) | (idx >= self.k)):
-            raise ValueError(f"indices must lie in -{self.k}..{self.k - 1} (k={self.k}), got {indices!r}")
-        idx = idx % self.k
+        idx = checked_positions(indices, self.k)
         w = self.target_basis.eigenvectors[:, : self.V.shape[0]] @ self.V[:, idx]
         return Indicators(idx, self.singular_values[idx], w, self._pulled_back(self.V[:, idx]))
 

@@ -18,6 +18,7 @@ import warnings
 import numpy as np
 
 from . import datasets
+from .analysis import checked_positions
 from .correspondence import analyze_map, diagnose_map
 from .diagnosis import region_summary
 from .evaluation import ROW_FIELDS, evaluate, rank_correlation, read_pairs
@@ -96,10 +97,8 @@ def _report(analysis):
     print("singular values: " + " ".join(f"{x:.3f}" for x in s))
 
 
-def _check_figure_path(path):
-    """Fail before any work when the figure cannot be written."""
-    if path is None:
-        return
+def _figure_kinds():
+    """The file types matplotlib writes, or a one-line error when matplotlib is missing."""
     try:
         from matplotlib.backend_bases import FigureCanvasBase
     except ImportError:
@@ -107,14 +106,34 @@ def _check_figure_path(path):
             "writing a figure (--output) needs matplotlib, a dependency of mapwidget that is missing here: "
             "pip install matplotlib (or reinstall mapwidget)"
         ) from None
-    kinds = FigureCanvasBase.get_supported_filetypes()
+    return FigureCanvasBase.get_supported_filetypes()
+
+
+def _check_folder(flag, path):
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"{flag} {path}: the folder {folder} does not exist")
+
+
+def _check_figure_path(path):
+    """Fail before any work when the figure cannot be written."""
+    if path is None:
+        return
+    kinds = _figure_kinds()
     suffix = os.path.splitext(path)[1].lower().lstrip(".")
     if suffix not in kinds:
         what = f"cannot write a .{suffix} figure" if suffix else "the figure path has no extension"
         raise ValueError(f"--output {path}: {what}; use one of {', '.join('.' + k for k in sorted(kinds))}")
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise ValueError(f"--output {path}: the folder {folder} does not exist")
+    _check_folder("--output", path)
+
+
+def _check_save_path(path):
+    """Fail before any work when --save names a file the analysis would not be written to."""
+    if path is None:
+        return
+    if not str(path).lower().endswith(".npz"):
+        raise ValueError(f"--save {path}: an analysis is saved as a .npz file; give a name ending in .npz")
+    _check_folder("--save", path)
 
 
 def _figure(analysis, path, index):
@@ -137,6 +156,7 @@ def _finish(analysis, args, index):
 
 def _demo(args):
     _check_figure_path(args.output)
+    _check_save_path(args.save)
     d = datasets.demo_pair()
     a = analyze_map(d.source, d.target, d.map, k=args.k, cache=not args.no_cache, progress=not args.quiet)
     _report(a)
@@ -157,9 +177,11 @@ def _demo(args):
 
 def _analyze(args):
     _check_figure_path(args.output)
+    _check_save_path(args.save)
+    checked_positions(args.index, args.k)  # refused before any work, in the words of every other view
     source = load_shape(args.source)
     target = load_shape(args.target)
-    t = load_map(args.map, base=args.base, column=args.column, n_target=target.n_vertices)
+    t = load_map(args.map, base=args.base, column=args.column, source=source, target=target)
     a = analyze_map(
         source,
         target,
@@ -179,7 +201,15 @@ def _check_report_path(path):
     suffix = os.path.splitext(path)[1].lower()
     if suffix not in (".png", ".html"):
         raise ValueError(f"--output {path}: a diagnosis report is .png or .html, got {suffix or 'no extension'!r}")
-    _check_figure_path(os.path.splitext(path)[0] + ".png")
+    _figure_kinds()  # both need matplotlib
+    _check_folder("--output", path)
+
+
+_VERDICT_LINE = {
+    "kept": ": orientation kept (not flipped)",
+    "unclear": ": orientation UNCLEAR, between kept and mirrored (see the orientation band in mapwidget.diagnosis)",
+    "mirrored": ": the map MIRRORS the shape (flipped)",
+}
 
 
 def _diagnose(args):
@@ -187,10 +217,10 @@ def _diagnose(args):
         _check_report_path(args.output)
     source = load_shape(args.source)
     target = load_shape(args.target)
-    t = load_map(args.map, base=args.base, column=args.column, n_target=target.n_vertices)
+    t = load_map(args.map, base=args.base, column=args.column, source=source, target=target)
     reverse = None
     if args.reverse:
-        reverse = load_map(args.reverse, base=args.base, n_target=source.n_vertices)
+        reverse = load_map(args.reverse, base=args.base, source=target, target=source)
         if reverse.size != target.n_vertices:
             raise ValueError(
                 f"--reverse {args.reverse}: has {reverse.size} entries but the target has {target.n_vertices} "
@@ -198,7 +228,7 @@ def _diagnose(args):
             )
     truth = None
     if args.truth:
-        truth = map_from_vts(args.truth[0], args.truth[1], source.n_vertices)
+        truth = map_from_vts(args.truth[0], args.truth[1], source.n_vertices, source, target=target, fill=False)
     d = diagnose_map(source, target, t, reverse=reverse, k=args.k, cache=not args.no_cache, progress=not args.quiet)
     lines = [d.summary()]
     lines += region_summary(d, n=args.regions)
@@ -207,7 +237,7 @@ def _diagnose(args):
     lines.append(
         f"orientation: {100 * d.orientation:.1f}% of source triangles reversed"
         + (f", {100 * d.reverse_orientation:.1f}% of the reverse map's" if d.reverse_orientation is not None else "")
-        + (": the map MIRRORS the shape (flipped)" if d.flipped else ": orientation kept (not flipped)")
+        + _VERDICT_LINE[d.verdict]
     )
     curve = None
     if truth is not None:
@@ -241,7 +271,7 @@ def _diagnose(args):
     return 0
 
 
-SUMMARY_FIELDS = ("line", "source", "target", "map", "status", "error", *ROW_FIELDS)
+SUMMARY_FIELDS = ("line", "rank", "source", "target", "map", "status", "error", *ROW_FIELDS)
 
 
 def _write_summary(path, rows):
@@ -262,7 +292,7 @@ def _evaluate(args):
     if os.path.exists(out) and not os.path.isdir(out):
         raise ValueError(f"--output {args.output} is a file; give a folder for summary.csv and report.html")
     if not args.no_report:
-        _check_figure_path(os.path.join(parent, "report.png"))
+        _figure_kinds()  # the report's pictures need matplotlib
     rows = read_pairs(args.pairs)  # a missing file or bad header stops here, before any work
     os.makedirs(out, exist_ok=True)
     jobs = args.jobs
@@ -281,14 +311,17 @@ def _evaluate(args):
     failed = [r for r in results if r["status"] != "ok"]
     for r in failed:
         print(f"failed: {r['error']}", file=sys.stderr)
-    ranked = sorted((r for r in results if r["status"] == "ok"), key=lambda r: r["median_score"])
+    ranked = sorted((r for r in results if r["rank"] is not None), key=lambda r: r["rank"])
     print(f"{len(results) - len(failed)} of {len(results)} maps evaluated; {len(failed)} failed")
-    for i, r in enumerate(ranked[:10], start=1):
+    print("ranked from the most trustworthy: orientation kept by median score, then mirrored or unclear")
+    for r in ranked[:10]:
         truth = "" if r["mean_error"] is None else f", true mean error {r['mean_error']:.4f}"
-        print(f"  {i:2d}. {os.path.basename(r['map'])}: median score {r['median_score']:.2f}{truth}")
-    rho = rank_correlation(results)
+        flag = "" if r["verdict"] == "kept" else f" [{r['verdict']}]"
+        print(f"  {r['rank']:2d}. {os.path.basename(r['map'])}: median score {r['median_score']:.2f}{truth}{flag}")
+    rho, rho_kept = rank_correlation(results), rank_correlation(results, kept_only=True)
     if rho is not None:
-        print(f"rank correlation of the median score with the true mean error: {rho:.3f}")
+        kept = "" if rho_kept is None else f"; {rho_kept:.3f} over the maps whose orientation is kept"
+        print(f"rank correlation of the median score with the true mean error: {rho:.3f} over all maps{kept}")
     print(f"summary written to {os.path.join(args.output, 'summary.csv')}")
     if not args.no_report:
         import matplotlib
@@ -301,8 +334,19 @@ def _evaluate(args):
     return 1 if failed else 0
 
 
+class _Help(argparse.RawDescriptionHelpFormatter):
+    """Each option's default said once (none for options that default to nothing), epilogs as written."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        nothing = action.default is None or action.default is False or action.default == argparse.SUPPRESS
+        if "default" in text or nothing or not action.option_strings:
+            return text
+        return f"{text} (default: %(default)s)"
+
+
 def build_parser():
-    fmt = argparse.ArgumentDefaultsHelpFormatter
+    fmt = _Help
     p = argparse.ArgumentParser(
         prog="mapwidget",
         description="Evaluate and visualise maps between 3D shapes.",
@@ -363,7 +407,12 @@ def build_parser():
         epilog="example: mapwidget diagnose A.off B.off A_B.map --base 1 --truth A.vts B.vts -o report.html",
     )
     g.add_argument("--reverse", help="a map N -> M (same --base): adds the round trip")
-    g.add_argument("--truth", nargs=2, metavar=("VTS_SOURCE", "VTS_TARGET"), help="ground truth as two .vts files")
+    g.add_argument(
+        "--truth",
+        nargs=2,
+        metavar=("VTS_SOURCE", "VTS_TARGET"),
+        help="ground truth as two .vts files: 1-based vertex indices, row r of each naming the same point",
+    )
     g.add_argument("--k", type=int, default=30, help="scale of the indicator signal")
     g.add_argument("--regions", type=int, default=5, help="regions printed")
     g.add_argument("--output", "-o", help="write the report: .png (figure) or .html (figure and tables, one file)")
@@ -374,11 +423,12 @@ def build_parser():
         "evaluate",
         help="evaluate a dataset of maps listed in a CSV into summary.csv and report.html",
         formatter_class=fmt,
-        epilog="example: mapwidget evaluate pairs.csv --output results --jobs 2\n"
-        "the CSV has columns source,target,map and optional base,truth_source,truth_target; "
-        "paths are relative to the CSV. Exit status 1 when a row failed (it is listed in summary.csv).",
+        epilog="example:\n  mapwidget evaluate pairs.csv --output results --jobs 2\n\n"
+        "The CSV starts with a header row naming its columns: source,target,map and optionally\n"
+        "base (0 or 1, of the map file), truth_source,truth_target (1-based .vts files). Paths are\n"
+        "relative to the CSV. Exit status 1 when a row failed (it is listed in summary.csv).",
     )
-    e.add_argument("pairs", help="CSV of pairs: source,target,map[,base,truth_source,truth_target]")
+    e.add_argument("pairs", help="CSV of pairs with a header row: source,target,map[,base,truth_source,truth_target]")
     e.add_argument("--output", "-o", required=True, help="folder for summary.csv and report.html")
     e.add_argument("--k", type=int, default=30, help="scale of the analysis")
     e.add_argument("--jobs", type=int, default=1, help="maps evaluated at once (joblib; -1 = all cores)")

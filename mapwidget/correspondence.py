@@ -35,7 +35,7 @@ from .measures import DEFAULT_HKS_TIME, MeasureLike
 from .metrics import ErrorCurve, coverage, error_curve
 from .parallel import parallel_calls
 from .progress import progress_bar
-from .shape import Shape, check_map
+from .shape import Shape, check_indexable, check_map
 from .spec import SpectralSpec, as_spec
 from .spectrum import BasisStore, solve_basis
 
@@ -67,6 +67,8 @@ def oriented(
     """
     if direction not in DIRECTIONS:
         raise ValueError(f"direction must be one of {sorted(DIRECTIONS)}, got {direction!r}")
+    check_indexable(source, "source")
+    check_indexable(target, "target")
     n = np.asarray(t).size
     if n not in (source.n_vertices, target.n_vertices):
         raise ValueError(

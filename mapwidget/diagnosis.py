@@ -44,8 +44,10 @@ Orientation: the fraction of source triangles with a non-degenerate image
 whose image winds against the target's surface normals. A map that mirrors
 left and right reverses almost every triangle (0.75–0.97 on the mirrored
 TOSCA truths, ``.sym.vts``, of the 40 benchmark pairs); the 56 real algorithm
-maps stay at or below 0.43 and the true maps at or below 0.23. ``flipped`` is
-``orientation > FLIP_LEVEL``.
+maps stay at or below 0.43 and the true maps at or below 0.23. The verdict
+(``MapDiagnosis.verdict``) has a margin, :data:`ORIENTATION_BAND`: at most 35 %
+reversed is "kept", more than 65 % "mirrored" (``flipped``), and between
+"unclear": a map that reverses half its triangles is not called kept.
 
 Not detected: a swap of front/back *and* left/right is a half turn, which keeps
 orientation, so ``flipped`` cannot see it. Where the half turn is close to an
@@ -84,6 +86,9 @@ __all__ = [
     "REGION_LEVEL",
     "REGION_MIN_AREA",
     "FLIP_LEVEL",
+    "ORIENTATION_BAND",
+    "VERDICTS",
+    "orientation_verdict",
     "anchor_distortion",
     "triangle_orientation",
     "descriptor_mismatch",
@@ -100,8 +105,17 @@ SCORE_TERMS: dict[str, tuple[float, float]] = {
 REGION_LEVEL = 1.5
 #: Smallest region kept, as a fraction of the source area.
 REGION_MIN_AREA = 0.005
-#: ``flipped`` is ``orientation > FLIP_LEVEL``.
-FLIP_LEVEL = 0.5
+#: The orientation verdict: a reversed fraction up to the first value is "kept", above
+#: the second "mirrored", between "unclear" (see the module docstring for the data).
+ORIENTATION_BAND = (0.35, 0.65)
+#: ``flipped`` is ``orientation > FLIP_LEVEL``: the verdict "mirrored".
+FLIP_LEVEL = ORIENTATION_BAND[1]
+#: What each orientation verdict says, in reports.
+VERDICTS = {
+    "kept": "orientation kept",
+    "unclear": "orientation UNCLEAR (between kept and mirrored)",
+    "mirrored": "FLIPPED (mirrors the shape)",
+}
 #: Number of anchor points for the metric distortion (capped by the mesh).
 N_ANCHORS = 300
 #: Width of the anchor window, in units of √area of the source.
@@ -328,11 +342,15 @@ class MapDiagnosis:
     components : dict of str to (n_source,) ndarray
         Each signal in its own units (see :mod:`mapwidget.diagnosis`).
     regions : list of Region
-        Sorted by area fraction × mean score, largest first.
+        Sorted by area fraction × mean score, the most important first (not
+        necessarily the largest: :attr:`summary` names the largest area).
     orientation : float
         Fraction of source triangles whose image is reversed.
     flipped : bool
-        ``orientation > FLIP_LEVEL``: the map mirrors the shape.
+        ``orientation > FLIP_LEVEL``: the map mirrors the shape (verdict "mirrored").
+    verdict : {"kept", "unclear", "mirrored"}
+        The orientation verdict, with the margin :data:`ORIENTATION_BAND`
+        (of the mean with the reverse map's, when one was given).
     reverse_orientation : float or None
         The same fraction for the reverse map, when one was given.
     analysis : MapAnalysis
@@ -355,6 +373,7 @@ class MapDiagnosis:
     reverse_orientation: float | None = None
     region_labels: np.ndarray | None = field(default=None, repr=False)
     correspondence: Any = field(default=None, repr=False, compare=False)
+    verdict: str = "kept"
 
     @property
     def spec(self) -> SpectralSpec | None:
@@ -363,13 +382,12 @@ class MapDiagnosis:
 
     def summary(self) -> str:
         """One line: score, regions, orientation verdict."""
-        verdict = "FLIPPED (mirrors the shape)" if self.flipped else "orientation kept"
-        top = self.regions[0].area_fraction if self.regions else 0.0
+        largest = max((r.area_fraction for r in self.regions), default=0.0)
         return (
             f"{self.source.name or 'source'} -> {self.target.name or 'target'}: median score "
             f"{np.median(self.score):.2f}, {len(self.regions)} problem region(s) covering "
-            f"{100 * self.problem_area:.1f}% (largest {100 * top:.1f}%), "
-            f"{100 * self.orientation:.0f}% of triangles reversed: {verdict}"
+            f"{100 * self.problem_area:.1f}% (largest {100 * largest:.1f}%), "
+            f"{100 * self.orientation:.0f}% of triangles reversed: {VERDICTS[self.verdict]}"
         )
 
     def target_labels(self, n_regions: int | None = None) -> np.ndarray:
@@ -405,6 +423,7 @@ class MapDiagnosis:
             "problem_area": self.problem_area,
             "orientation": float(self.orientation),
             "flipped": bool(self.flipped),
+            "verdict": self.verdict,
         }
         if self.reverse_orientation is not None:
             out["reverse_orientation"] = float(self.reverse_orientation)
@@ -428,6 +447,14 @@ class MapDiagnosis:
 
     def metadata(self) -> str:
         return json.dumps({**self.to_dict(), "regions": [r.to_dict() for r in self.regions]})
+
+
+def orientation_verdict(reversed_fraction: float) -> str:
+    """ "kept", "unclear" or "mirrored" for a fraction of reversed triangles (:data:`ORIENTATION_BAND`)."""
+    low, high = ORIENTATION_BAND
+    if reversed_fraction > high:
+        return "mirrored"
+    return "kept" if reversed_fraction <= low else "unclear"
 
 
 def _check_reverse(reverse, source, target):
@@ -555,7 +582,8 @@ def diagnose(analysis: MapAnalysis, *, reverse: ArrayLike | None = None, corresp
         components=components,
         regions=regions,
         orientation=orientation,
-        flipped=bool(both > FLIP_LEVEL),
+        flipped=orientation_verdict(both) == "mirrored",
+        verdict=orientation_verdict(both),
         analysis=analysis,
         reverse_orientation=reverse_orientation,
         region_labels=labels,

@@ -9,15 +9,18 @@ command ``mapwidget evaluate`` writes them to ``summary.csv`` and a report.
 Row fields (:data:`ROW_FIELDS`): ``s_max`` and ``s_min`` (largest and
 smallest singular value at k), ``orthogonality`` (‖CᵀC − I‖_F), ``coverage``
 (share of the target's area the map reaches), ``median_score``,
-``problem_area``, ``n_regions``, ``orientation``, ``flipped`` (from
+``problem_area``, ``n_regions``, ``orientation``, ``flipped``, ``verdict`` (from
 :func:`mapwidget.diagnose_map`), and with ground truth ``mean_error`` and
-``curve_auc`` (:func:`mapwidget.error_curve`).
+``curve_auc`` (:func:`mapwidget.error_curve`). :func:`rank_rows` ranks the
+rows from the most trustworthy map: every map whose orientation is kept, by
+median score, before every map flagged mirrored or unclear.
 """
 
 from __future__ import annotations
 
 import csv
 import os
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -34,7 +37,26 @@ from .parallel import parallel_calls
 from .progress import progress_bar
 from .spectrum import BasisStore
 
-__all__ = ["compare_maps", "evaluate", "read_pairs", "save_npz", "ROW_FIELDS", "PAIR_COLUMNS", "rank_correlation"]
+__all__ = [
+    "compare_maps",
+    "evaluate",
+    "read_pairs",
+    "save_npz",
+    "ROW_FIELDS",
+    "PAIR_COLUMNS",
+    "rank_correlation",
+    "rank_rows",
+    "RANKING",
+]
+
+#: How :func:`rank_rows` orders maps, as the report says it.
+RANKING = (
+    "Ranked from the most trustworthy map (rank 1): every map whose orientation is kept, by its median "
+    "diagnosis score (no ground truth; lower is better), then every map flagged as mirrored or whose "
+    "orientation is unclear, by the same score. The score cannot see a map that is globally wrong but keeps "
+    "orientation (a symmetric swap, such as front and back legs exchanged together with left and right): "
+    "such a map can rank high."
+)
 
 #: Columns of a pairs CSV: required, then optional.
 PAIR_COLUMNS = (("source", "target", "map"), ("base", "truth_source", "truth_target"))
@@ -49,6 +71,7 @@ ROW_FIELDS = (
     "n_regions",
     "orientation",
     "flipped",
+    "verdict",
     "mean_error",
     "curve_auc",
 )
@@ -91,6 +114,7 @@ def map_row(
         "n_regions": len(d.regions),
         "orientation": d.orientation,
         "flipped": d.flipped,
+        "verdict": d.verdict,
         "mean_error": None,
         "curve_auc": None,
     }
@@ -204,7 +228,18 @@ def _pair_row(path, line, row):
 
 
 def _evaluate_one(row, k):
-    """(summary fields, thumbnail data or None) for one pair row; failures are reported, not raised."""
+    """(summary fields, thumbnail data or None, warnings) for one pair row; failures are reported, not raised.
+
+    The warnings are recorded, not shown: a worker process would print them raw, with
+    file and source lines, so the caller shows each one once, its own way.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        fields, thumb = _evaluate_row(row, k)
+    return fields, thumb, [(w.category, str(w.message)) for w in caught]
+
+
+def _evaluate_row(row, k):
     label = {
         "line": row["line"],
         "source": row.get("source", ""),
@@ -216,10 +251,12 @@ def _evaluate_one(row, k):
     try:
         source = load_shape(row["source"])
         target = load_shape(row["target"])
-        t = load_map(row["map"], base=row["base"], n_target=target.n_vertices)
+        t = load_map(row["map"], base=row["base"], source=source, target=target)
         truth = mask = None
         if row["truth"] is not None:
-            truth, mask = map_from_vts(row["truth"][0], row["truth"][1], source.n_vertices)
+            truth, mask = map_from_vts(
+                row["truth"][0], row["truth"][1], source.n_vertices, source, target=target, fill=False
+            )
         fields, _, d, curve = map_row(source, target, t, truth, mask, k=k)
     except (ValueError, OSError) as exc:
         where = f"{row['pairs_file']}, line {row['line']}: " if "pairs_file" in row else ""
@@ -257,8 +294,9 @@ def evaluate(
     -------
     rows : list of dict
         One per CSV row, in order: ``line``, ``source``, ``target``, ``map``,
-        ``status`` ("ok" or "failed"), ``error`` (why it failed) and
-        :data:`ROW_FIELDS` (None where failed or without truth).
+        ``status`` ("ok" or "failed"), ``error`` (why it failed),
+        :data:`ROW_FIELDS` (None where failed or without truth) and ``rank``
+        (:func:`rank_rows`; None where failed).
     thumbnails : list
         Per row, the source mesh, its score and the error curve (or None), for
         a report.
@@ -266,14 +304,42 @@ def evaluate(
     rows = read_pairs(pairs) if isinstance(pairs, (str, os.PathLike)) else list(pairs)
     with overriding(cache=cache, progress=progress), progress_bar(len(rows), "maps", unit="map") as bar:
         results = parallel_calls(_evaluate_one, [(row, k) for row in rows], n_jobs, on_result=lambda: bar.update(1))
-    return [r for r, _ in results], [th for _, th in results]
+    for row, (_, _, caught) in zip(rows, results):
+        # each problem once per map, named by its row, whether the map ran here or in a worker
+        where = f"{row['pairs_file']}, line {row['line']}: " if "pairs_file" in row else ""
+        for category, message in dict.fromkeys(caught):
+            warnings.warn(where + message, category, stacklevel=2)
+    return rank_rows([r for r, _, _ in results]), [th for _, th, _ in results]
 
 
-def rank_correlation(rows: list[dict], score: str = "median_score", truth: str = "mean_error") -> float | None:
-    """Spearman correlation between a no-truth field and the true error over the rows that have both."""
+def rank_rows(rows: list[dict]) -> list[dict]:
+    """The rows with a ``rank`` each (1 = most trustworthy; None for a row that failed), in their order.
+
+    Maps whose orientation verdict is "kept" come first, by median score;
+    then those flagged "mirrored" or "unclear", by median score (see :data:`RANKING`).
+    """
+    ok = [i for i, r in enumerate(rows) if r.get("status") == "ok"]
+    order = sorted(ok, key=lambda i: (rows[i].get("verdict", "kept") != "kept", rows[i]["median_score"], i))
+    rank = {i: n for n, i in enumerate(order, start=1)}
+    return [{**r, "rank": rank.get(i)} for i, r in enumerate(rows)]
+
+
+def rank_correlation(
+    rows: list[dict], score: str = "median_score", truth: str = "mean_error", *, kept_only: bool = False
+) -> float | None:
+    """Spearman correlation between a no-truth field and the true error over the rows that have both.
+
+    ``kept_only``: over the maps whose orientation verdict is "kept" only.
+    """
     from scipy.stats import spearmanr
 
-    pairs = [(r[score], r[truth]) for r in rows if r.get(score) is not None and r.get(truth) is not None]
+    pairs = [
+        (r[score], r[truth])
+        for r in rows
+        if r.get(score) is not None
+        and r.get(truth) is not None
+        and (not kept_only or r.get("verdict", "kept") == "kept")
+    ]
     if len(pairs) < 3:
         return None
     x, y = np.array(pairs, dtype=float).T

@@ -14,17 +14,29 @@ from typing import Any, Union
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy.sparse.csgraph import dijkstra
 
 from .exceptions import MapWarning, MeshWarning
 from .nearest import nearest_neighbors
-from .shape import Shape, index_array
+from .shape import Shape, check_indexable, index_array
 
 #: What every ``source``, ``target`` or ``shape`` argument accepts: a Shape, an
 #: object with ``vertices`` and ``faces`` (trimesh, pyFM), a ``(vertices, faces)``
 #: pair or a mesh file path (see :func:`as_shape`).
 ShapeLike = Union[Shape, "tuple[ArrayLike, ArrayLike]", str, os.PathLike, Any]
 
-__all__ = ["ShapeLike", "as_shape", "load_shape", "load_map", "save_map", "map_from_vts", "load_vts"]
+__all__ = [
+    "ShapeLike",
+    "as_shape",
+    "load_shape",
+    "load_map",
+    "save_map",
+    "map_from_vts",
+    "load_vts",
+    "tear_rate",
+    "landmark_distortion",
+    "TEAR_EDGES",
+]
 
 
 def _count(n, one, many):
@@ -215,7 +227,8 @@ def load_shape(path: str | os.PathLike, name: str | None = None) -> Shape:
         ``trimesh.load(path, process=False)``. Polygons are fan-triangulated
         with a :class:`MeshWarning`. STL has no shared vertices: corners at one
         position are merged, numbered in order of first appearance, with a
-        :class:`MeshWarning` (an index map cannot refer to an STL file's order).
+        :class:`MeshWarning`; the shape's ``merged_corners`` is True, and an
+        index map with it is refused (:func:`mapwidget.shape.check_indexable`).
     name : str, optional
         Default: the file name without its extension.
 
@@ -238,8 +251,11 @@ def load_shape(path: str | os.PathLike, name: str | None = None) -> Shape:
         verts, polys = _read_obj(path)
     else:
         verts, polys = _read_with_trimesh(path)
-        if suffix == ".stl":
-            verts, polys = _merge_stl_corners(path, verts, polys)
+    merged = False
+    if suffix == ".stl":
+        n_corners = verts.shape[0]
+        verts, polys = _merge_stl_corners(path, verts, polys)
+        merged = verts.shape[0] < n_corners
     faces, n_split = _fan(polys) if isinstance(polys, list) else (polys, 0)
     if n_split:
         warnings.warn(
@@ -248,7 +264,7 @@ def load_shape(path: str | os.PathLike, name: str | None = None) -> Shape:
     if faces.shape[0] == 0:
         raise _fail(path, None, "the mesh has no faces; mapwidget needs a triangle mesh")
     try:
-        return Shape(verts, faces, name=name)
+        return Shape(verts, faces, name=name, merged_corners=merged)
     except ValueError as exc:
         raise ValueError(f"{path}: {exc}") from None
 
@@ -268,8 +284,8 @@ def _merge_stl_corners(path, verts, faces):
         warnings.warn(
             f"{path}: STL stores every triangle's corners separately; {verts.shape[0]} corners at "
             f"{merged.shape[0]} distinct positions were merged into shared vertices, numbered in "
-            "order of first appearance. An index map made for this mesh in another format does not "
-            "refer to this order: give maps with OFF, OBJ or PLY files",
+            "order of first appearance. An index map cannot refer to this order, and one given with "
+            "this mesh is refused: give maps with OFF, OBJ or PLY files",
             MeshWarning,
             stacklevel=3,
         )
@@ -294,7 +310,13 @@ def _read_with_trimesh(path):
 
 
 def load_map(
-    path: str | os.PathLike, base: int = 0, *, column: int | None = None, n_target: int | None = None
+    path: str | os.PathLike,
+    base: int = 0,
+    *,
+    column: int | None = None,
+    n_target: int | None = None,
+    source: ShapeLike | None = None,
+    target: ShapeLike | None = None,
 ) -> np.ndarray:
     """Read a point-to-point map: text (one index per line, or a column), or ``.npy``.
 
@@ -310,10 +332,16 @@ def load_map(
         Column to read from a multi-column text file. By default the first,
         with a :class:`MapWarning` when the file has more than one.
     n_target : int, optional
-        Vertex count of the target. With ``base=1`` it lets a 0-based file be
-        recognised even when it has no 0: if index ``n_target`` never occurs
-        while ``1 .. n_target - 1`` all do, the data fit base 0 better, and a
-        :class:`MapWarning` says so.
+        Vertex count of the target (taken from ``target`` when that is given).
+        With ``base=1`` it lets a 0-based file be recognised even when it has
+        no 0: if index ``n_target`` never occurs while ``1 .. n_target - 1``
+        all do, the data fit base 0 better, and a :class:`MapWarning` says so.
+    source, target : Shape-like, optional
+        The shapes the map goes between. When the file reads as a valid map in
+        both bases, the base that was not given is tried too: a reading off by
+        one sends adjacent source vertices to unrelated target vertices, so if
+        the other base tears the map clearly less (:func:`tear_rate`), the file
+        is refused with a one-line error naming the base that fits.
 
     Returns
     -------
@@ -335,6 +363,12 @@ def load_map(
         values = index_array(values, str(path), "a map file holds one integer index per source vertex")
     else:
         values = _read_map_text(path, column)
+    shapes = None
+    if source is not None and target is not None:
+        shapes = as_shape(source, "source"), as_shape(target, "target")
+        check_indexable(shapes[0], "source")
+        check_indexable(shapes[1], "target")
+        n_target = shapes[1].n_vertices
     if base == 1:
         if values.min() < 1:
             raise ValueError(
@@ -350,8 +384,61 @@ def load_map(
                     MapWarning,
                     stacklevel=2,
                 )
-        values = values - 1
-    return values
+    if shapes is not None:
+        _check_base(path, values, base, *shapes)
+    return values - base
+
+
+#: Images of two adjacent source vertices farther apart than this many mean target
+#: edges (Euclidean) are a tear: a correct map has few, a map read off by one many.
+TEAR_EDGES = 5.0
+#: The other base fits clearly better when its tear rate is below ``(given - margin) / ratio``.
+BASE_RATIO, BASE_MARGIN = 2.0, 0.02
+
+
+def tear_rate(t: ArrayLike, source: Shape, target: Shape) -> float:
+    """Fraction of source edges whose endpoints' images lie more than :data:`TEAR_EDGES` target edges apart.
+
+    On the 56 real algorithm maps of the shared TOSCA data it is at most 0.043
+    read with the right base, and at least 0.087 (typically 0.12–0.64) read
+    off by one, where the wrong reading is a valid map at all.
+    """
+    t = np.asarray(t)
+    e = source.edges
+    gap = np.linalg.norm(target.vertices[t[e[:, 0]]] - target.vertices[t[e[:, 1]]], axis=1)
+    return float(np.mean(gap > TEAR_EDGES * target.mean_edge_length))
+
+
+def landmark_distortion(a: ArrayLike, b: ArrayLike, source: Shape, target: Shape, m: int = 64) -> float:
+    """How much corresponding points ``a`` (on the source) and ``b`` (0-based) disagree on distances.
+
+    The mean of ``|d_M(a_i, a_j) / √area_M − d_N(b_i, b_j) / √area_N|`` over m
+    evenly spread rows (graph geodesics), divided by the mean source distance:
+    0 for an isometry, a few tenths for a non-isometric truth, near 1 for
+    points read off by one on meshes whose vertex order is not spatially coherent.
+    """
+    a, b = np.asarray(a, dtype=np.int64), np.asarray(b, dtype=np.int64)
+    rows = np.unique(np.linspace(0, a.size - 1, min(m, a.size)).astype(np.int64))
+    dm = dijkstra(source.graph, directed=False, indices=a[rows])[:, a[rows]] / np.sqrt(source.area)
+    dn = dijkstra(target.graph, directed=False, indices=b[rows])[:, b[rows]] / np.sqrt(target.area)
+    finite = np.isfinite(dm) & np.isfinite(dn)
+    scale = dm[finite].mean() if finite.any() else 0.0
+    return float(np.abs(dm - dn)[finite].mean() / scale) if scale > 0 else 0.0
+
+
+def _check_base(path, values, base, source, target):
+    """Refuse a map whose other base fits clearly better (both readings valid)."""
+    given, other = values - base, values - (1 - base)
+    for t in (given, other):
+        if t.size != source.n_vertices or t.min() < 0 or t.max() >= target.n_vertices:
+            return  # only one reading is a map at all: check_map says what is wrong with the other
+    torn, other_torn = tear_rate(given, source, target), tear_rate(other, source, target)
+    if other_torn < (torn - BASE_MARGIN) / BASE_RATIO:
+        raise ValueError(
+            f"{path}: read with base={base}, {100 * torn:.0f}% of adjacent source vertices land more than "
+            f"{TEAR_EDGES:g} edges apart on the target, but read with base={1 - base} only "
+            f"{100 * other_torn:.1f}%: the file is {1 - base}-based; load it with base={1 - base}"
+        )
 
 
 def _read_map_text(path, column):
@@ -417,6 +504,9 @@ def map_from_vts(
     vts_target: str | os.PathLike | ArrayLike,
     n_source: int,
     source: ShapeLike | None = None,
+    *,
+    target: ShapeLike | None = None,
+    fill: bool = True,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Partial ground-truth map from two ``.vts`` correspondence files.
 
@@ -433,6 +523,14 @@ def map_from_vts(
         When given, vertices with no correspondence take the image of the
         nearest (Euclidean) vertex that has one, giving a complete map; ``mask``
         still tells which entries are ground truth.
+    target : Shape, optional
+        With ``source``: when the files also read as valid 0-based indices,
+        that reading is tried too. If it keeps the geodesic distances between
+        the corresponding points clearly better (:func:`landmark_distortion`),
+        the files are 0-based, and they are refused with a one-line error.
+    fill : bool
+        With ``source``: fill the vertices without a correspondence (default);
+        False leaves them -1 (when ``source`` is given only for the check).
 
     Returns
     -------
@@ -447,6 +545,24 @@ def map_from_vts(
         raise ValueError(f"the .vts files have {a.size} and {b.size} rows; row r of each must name the same point")
     if a.min() < 1 or a.max() > n_source:
         raise ValueError(f"source .vts indices must lie in 1..{n_source} (1-based), found {a.min()}..{a.max()}")
+    if source is not None and target is not None:
+        source, target = as_shape(source, "source"), as_shape(target, "target")
+        check_indexable(source, "source")
+        check_indexable(target, "target")
+        if b.min() < 1 or b.max() > target.n_vertices:
+            raise ValueError(
+                f"target .vts indices must lie in 1..{target.n_vertices} (1-based), found {b.min()}..{b.max()}"
+            )
+        if a.max() < n_source and b.max() < target.n_vertices:
+            # both readings name vertices: the 1-based one must not keep distances clearly worse
+            given, other = landmark_distortion(a - 1, b - 1, source, target), landmark_distortion(a, b, source, target)
+            if other < (given - BASE_MARGIN) / BASE_RATIO:
+                where = vts_source if isinstance(vts_source, (str, os.PathLike)) else "the source .vts"
+                raise ValueError(
+                    f"{where}: read as 1-based (as .vts files are), the corresponding points' geodesic distances "
+                    f"differ by {100 * given:.0f}% between the shapes, read as 0-based by {100 * other:.0f}%: "
+                    "the files are 0-based; add 1 to every index (or make the map with base=0)"
+                )
     # a source vertex named in several rows keeps its first row
     _, first = np.unique(a, return_index=True)
     t = np.full(n_source, -1, dtype=np.int64)
@@ -462,7 +578,7 @@ def map_from_vts(
             stacklevel=2,
         )
     mask = t >= 0
-    if source is not None:
+    if source is not None and fill:
         source = as_shape(source, "source")
         if source.n_vertices != n_source:
             raise ValueError(f"source has {source.n_vertices} vertices but n_source={n_source}")

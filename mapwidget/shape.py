@@ -21,7 +21,7 @@ from .exceptions import MapWarning, MeshWarning
 from .geometry import face_areas, mass, stiffness
 from .nearest import nearest_neighbors
 
-__all__ = ["Shape", "check_map", "index_array", "SolveLayout"]
+__all__ = ["Shape", "check_map", "check_indexable", "index_array", "SolveLayout"]
 
 
 def index_array(values, what, fix):
@@ -65,6 +65,11 @@ class Shape:
         split into two triangles each, with a :class:`MeshWarning`.
     name : str, optional
         Shown in reprs, plots and error messages.
+    merged_corners : bool
+        True for a mesh whose vertices were made by merging coincident
+        corners (an STL file, see :func:`mapwidget.load_shape`): its vertex
+        order is not a file's, so an index map cannot refer to it
+        (:func:`check_indexable`).
 
     Notes
     -----
@@ -73,7 +78,7 @@ class Shape:
     that maps stay valid (see :func:`mapwidget.geometry.mass`).
     """
 
-    def __init__(self, vertices, faces, name=None):
+    def __init__(self, vertices, faces, name=None, *, merged_corners=False):
         label = f"shape {name!r}" if name else "shape"
         v = np.asarray(vertices)
         if v.dtype == object or v.dtype.kind not in "iuf":
@@ -130,6 +135,7 @@ class Shape:
         self.vertices = v
         self.faces = f
         self.name = name
+        self.merged_corners = bool(merged_corners)
 
     # -- sizes -------------------------------------------------------------
     @property
@@ -283,6 +289,17 @@ class SolveLayout(NamedTuple):
     @property
     def n_duplicates(self) -> int:
         return int((self.multiplicity - 1).sum())
+
+
+def check_indexable(shape: Shape, role: str = "shape") -> None:
+    """A one-line ValueError when an index map cannot refer to ``shape``'s vertices (merged STL corners)."""
+    if shape.merged_corners:
+        label = f"{role} {shape.name!r}" if shape.name else role
+        raise ValueError(
+            f"{label} is an STL mesh whose corners were merged into vertices numbered by first appearance, so an "
+            "index map cannot refer to its vertices: give the mesh as OFF, OBJ or PLY (for a map made for this "
+            "merged order, pass mw.Shape(shape.vertices, shape.faces))"
+        )
 
 
 def check_map(t: ArrayLike, n_source: int, n_target: int, name: str = "map", warn_coverage: bool = True) -> np.ndarray:

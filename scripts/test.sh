@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Install what the tests need, then run them (README's second command; .ci/run runs it too).
 #
-#   bash scripts/test.sh            everything, on two workers: the suite with BLAS on 2 threads,
-#                                   then the notebooks' checked cells again on 1 thread
+#   bash scripts/test.sh            everything: the suite on two workers with BLAS on 1 thread
+#                                   each, then the notebooks' checked cells again on 2 threads
 #   bash scripts/test.sh ARGS...    one pytest run with ARGS (e.g. tests/test_io.py -x)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,10 +21,11 @@ fi
 # Two workers (pytest-xdist): one test file per group, each browser module once
 # per front end, each notebook's cells on one worker (tests/conftest.py groups
 # them). The slowest tests are listed at the end of each run.
-parallel=(-n 2 --dist loadgroup --durations=20)
 # A checked output that depends on the BLAS thread count must fail here, not on
 # someone else's machine: the notebooks run under both settings, each with a
-# fresh basis cache (so the eigenproblems are solved under each).
-threads 2 python -m pytest "${parallel[@]}"
-# (tests/conftest.py is not loaded here: --dist loadfile keeps each notebook on one worker)
-threads 1 python -m pytest notebooks -n 2 --dist loadfile --durations=10
+# fresh basis cache (so the eigenproblems are solved under each). The run on two
+# workers has one BLAS thread each (two workers with two threads each on two
+# cores made every test 2-3 times slower); the notebooks then run again alone,
+# with two threads.
+threads 1 python -m pytest -n 2 --dist loadgroup --durations=20
+threads 2 python -m pytest notebooks --durations=10

@@ -29,6 +29,19 @@ def pytest_collection_modifyitems(config, items):
         if item.get_closest_marker("ui") is not None and callspec is not None and "server" in callspec.params:
             group += f":{callspec.params['server']}"  # no brackets: xdist reads a "]" after the "@" as a test parameter
         item.add_marker(pytest.mark.xdist_group(group))
+    # The two front ends run every tutorial at the same time on two workers; in
+    # opposite orders, the second to reach a notebook finds its bases in the
+    # shared cache instead of solving them at the same moment as the first.
+    notebook = [i for i, item in enumerate(items) if _front_end(item) == "notebook" and "path" in item.callspec.params]
+    for i, item in zip(notebook, [items[i] for i in reversed(notebook)]):
+        items[i] = item
+
+
+def _front_end(item):
+    callspec = getattr(item, "callspec", None)
+    if item.get_closest_marker("ui") is None or callspec is None:
+        return None
+    return callspec.params.get("server")
 
 
 @pytest.fixture(autouse=True)

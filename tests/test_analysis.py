@@ -274,5 +274,5 @@ def test_indicators_at_any_position_match_stretch_and_shrink(north_pole):
     np.testing.assert_array_equal(both.indices, [0, a.k - 1])
     np.testing.assert_allclose(both.target_functions[:, 0], a.stretch(1).target_functions[:, 0])
     np.testing.assert_allclose(both.source_functions[:, 1], a.shrink(1).source_functions[:, 0])
-    with pytest.raises(ValueError, match="indices must lie in -30..29"):
+    with pytest.raises(ValueError, match="indicator 30 does not exist at the scale k = 30: positions are 0..29"):
         a.indicators(30)

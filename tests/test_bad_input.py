@@ -116,13 +116,24 @@ def test_stl_corners_are_merged_with_one_warning(tmp_path):
     assert [w.category for w in caught] == [mw.MeshWarning]
     assert f"{3 * shape.n_faces} corners at {shape.n_vertices} distinct positions" in str(caught[0].message)
     assert "give maps with OFF, OBJ or PLY" in str(caught[0].message)
-    assert stl.n_vertices == shape.n_vertices and stl.n_components == 1
+    assert stl.n_vertices == shape.n_vertices and stl.n_components == 1 and stl.merged_corners
     # the same surface: the STL's vertices are the creature's, in another order
     from mapwidget.nearest import nearest_neighbors
 
     order = nearest_neighbors(shape.vertices, stl.vertices)
     np.testing.assert_allclose(stl.vertices, shape.vertices[order], atol=1e-6)
-    a = mw.analyze_map(stl, shape, order, k=10)
+    # an index map cannot refer to merged corners: refused in one line, on either side, before any solve
+    for source, target, t in ((stl, shape, order), (shape, stl, np.argsort(order))):
+        with pytest.raises(
+            ValueError, match=r"is an STL mesh whose corners were merged.*give the mesh as OFF, OBJ or PLY"
+        ):
+            mw.analyze_map(source, target, t, k=10, cache=False)
+    np.savetxt(tmp_path / "m.txt", order, fmt="%d")
+    with pytest.raises(ValueError, match="STL mesh whose corners were merged"):
+        mw.load_map(tmp_path / "m.txt", source=stl, target=shape)
+    # what needs no index map still works, and a map made for the merged order can be given knowingly
+    assert mw.laplace_basis(stl, 10).k == 10
+    a = mw.analyze_map(mw.Shape(stl.vertices, stl.faces), shape, order, k=10)
     np.testing.assert_allclose(a.singular_values, 1.0, atol=1e-4)
 
 

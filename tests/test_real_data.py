@@ -64,5 +64,6 @@ def test_the_sumner_cat_as_stl_is_the_same_surface(data, tmp_path):
 
     same_point = nearest_neighbors(cat.vertices, stl.vertices)
     np.testing.assert_allclose(stl.vertices, cat.vertices[same_point], atol=1e-5)
-    s = mw.analyze_map(stl, cat, same_point, k=30).singular_values
+    # a map made for the merged order, given knowingly (a plain Shape of the same arrays)
+    s = mw.analyze_map(mw.Shape(stl.vertices, stl.faces), cat, same_point, k=30).singular_values
     np.testing.assert_allclose(s, 1.0, atol=1e-3)

@@ -122,6 +122,6 @@ def test_shrink_end_shows_the_smooth_counterpart():
     assert (mass * w_m**2).sum() == pytest.approx(1.0, abs=1e-8)
     assert (mass * pulled**2).sum() < 0.5 and a.singular_values[-1] ** 2 < 0.5
     fig = mw.plot_analysis(a, index=-1, color_range=(-2, 2))
-    assert any(ax.get_title().startswith("source M (creature): Φ_M U20") for ax in fig.axes)
+    assert any(ax.get_title().startswith("source M (creature)\nΦ_M U20") for ax in fig.axes)
     assert _colorbar_ranges(fig)[-1] == pytest.approx((-2, 2))  # the bar (the other 2-D axes: s_i)
     plt.close("all")

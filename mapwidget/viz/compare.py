@@ -183,7 +183,7 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
             sv.set_colors(src_rgb)
             tv.set_colors(tgt_rgb)
             j = self.position(d.analysis.k)
-            verdict = "FLIPPED" if d.flipped else "orientation kept"
+            verdict = {"kept": "orientation kept", "unclear": "orientation UNCLEAR", "mirrored": "FLIPPED"}[d.verdict]
             readout.value = (
                 f"s<sub>{j + 1}</sub> = {d.analysis.singular_values[j]:.3f}; median score {np.median(d.score):.2f}<br>"
                 f"{len(d.regions)} region(s), {100 * d.problem_area:.1f}% of the source; {verdict}"

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis import CollectionAnalysis, MapAnalysis
+from ..analysis import CollectionAnalysis, MapAnalysis, checked_positions
 from ..diagnosis import REGION_LEVEL, MapDiagnosis
 from ..shape import Shape
 from .colors import (
@@ -115,14 +115,13 @@ def needs_shapes(analysis: MapAnalysis, what: str) -> tuple[Shape, Shape]:
 def indicator_position(analysis: MapAnalysis, index: int) -> int:
     """``index`` (0 = strongest stretch, -1 = strongest shrink) as a position in 0..k-1, or a ValueError.
 
-    Worded like :meth:`mapwidget.MapAnalysis.indicators`, which refuses the same values.
+    The words of :func:`mapwidget.analysis.checked_positions`, as everywhere an indicator is chosen.
     """
-    k = analysis.k
-    if isinstance(index, (bool, np.bool_)) or not isinstance(index, (int, np.integer)):
-        raise ValueError(f"index must be an integer in -{k}..{k - 1} (k={k}), got {index!r}")
-    if not -k <= int(index) < k:
-        raise ValueError(f"indices must lie in -{k}..{k - 1} (k={k}), got {index!r}")
-    return int(index) % k
+    if isinstance(index, (bool, np.bool_)):
+        raise ValueError(
+            f"an indicator position is an integer (0 = strongest stretch, -1 = strongest shrink), got {index!r}"
+        )
+    return int(checked_positions(index, analysis.k)[0])
 
 
 def indicator_paint(

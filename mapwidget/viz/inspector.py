@@ -325,8 +325,8 @@ class MapInspector(MapModel, Inspector, w.VBox):
     @classmethod
     def from_files(cls, source_path, target_path, map_path, base=0, **kwargs):
         """Inspector for meshes and a map read from files (see :func:`mapwidget.load_map`)."""
-        target = load_shape(target_path)
-        return cls(load_shape(source_path), target, load_map(map_path, base=base, n_target=target.n_vertices), **kwargs)
+        source, target = load_shape(source_path), load_shape(target_path)
+        return cls(source, target, load_map(map_path, base=base, source=source, target=target), **kwargs)
 
     def __repr__(self):
         return f"<MapInspector {self.source.name or 'source'} -> {self.target.name or 'target'}, k={self.analysis.k}, {self.end} #{self.index}>"
@@ -404,7 +404,11 @@ class MapInspector(MapModel, Inspector, w.VBox):
             )
         if not rows:
             rows.append("no problem region: no part of M scores above the region level")
-        verdict = "<b>FLIPPED</b>: the map mirrors the shape" if d.flipped else "orientation kept"
+        verdict = {
+            "kept": "orientation kept",
+            "unclear": "<b>orientation UNCLEAR</b>: between kept and mirrored",
+            "mirrored": "<b>FLIPPED</b>: the map mirrors the shape",
+        }[d.verdict]
         rows.append(f"{100 * d.orientation:.0f}% of triangles reversed: {verdict}")
         x = self.selected_vertex
         if x is not None:

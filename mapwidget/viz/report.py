@@ -14,7 +14,7 @@ import os
 import numpy as np
 
 from ..diagnosis import REGION_LEVEL, MapDiagnosis
-from ..evaluation import ROW_FIELDS, rank_correlation
+from ..evaluation import RANKING, ROW_FIELDS, rank_correlation
 from ..shape import Shape
 from .colors import SCORE_CMAP
 from .static import draw_shape
@@ -128,8 +128,9 @@ def write_report(
     """
     ok = [r for r in rows if r["status"] == "ok"]
     failed = [r for r in rows if r["status"] != "ok"]
-    ranked = sorted(range(len(rows)), key=lambda i: (rows[i]["status"] != "ok", rows[i].get("median_score") or 0.0))
-    rho = rank_correlation(rows)
+    ranked = sorted(range(len(rows)), key=lambda i: (rows[i].get("rank") is None, rows[i].get("rank") or 0, i))
+    rho, rho_kept = rank_correlation(rows), rank_correlation(rows, kept_only=True)
+    flagged = [r for r in ok if r.get("verdict", "kept") != "kept"]
     parts = [
         "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
         f"<title>{html.escape(title)}</title>",
@@ -137,21 +138,26 @@ def write_report(
         "td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}td.n{text-align:right}"
         ".failed{background:#fde8e8}</style></head><body>",
         f"<h1>{html.escape(title)}</h1>",
-        f"<p>{len(rows)} maps: {len(ok)} evaluated, {len(failed)} failed. Ranked by the median "
-        "diagnosis score (no ground truth; lower is better).</p>",
+        f"<p>{len(rows)} maps: {len(ok)} evaluated, {len(failed)} failed; {len(flagged)} flagged as mirrored "
+        f"or unclear in orientation. {html.escape(RANKING)}</p>",
     ]
     if rho is not None:
+        with_truth = [r for r in rows if r.get("mean_error") is not None]
+        kept = [r for r in with_truth if r.get("verdict", "kept") == "kept"]
         parts.append(
             f"<p>Spearman rank correlation of the median score with the true mean error: <b>{rho:.3f}</b> "
-            f"over {sum(r.get('mean_error') is not None for r in rows)} maps with ground truth.</p>"
+            f"over {len(with_truth)} maps with ground truth"
+            + ("" if rho_kept is None else f"; <b>{rho_kept:.3f}</b> over the {len(kept)} whose orientation is kept")
+            + ".</p>"
         )
     curves = _curves_png(rows, thumbnails)
     if curves is not None:
         parts.append(f"<h2>Error curves</h2><img alt='error curves' src='{_data_uri(curves)}'>")
     header = ["rank", "score on source", "source", "target", "map", "status", *ROW_FIELDS]
     parts.append("<h2>Maps</h2><table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>")
-    for rank, i in enumerate(ranked, start=1):
+    for i in ranked:
         row, th = rows[i], thumbnails[i]
+        rank = "" if row.get("rank") is None else row["rank"]
         image = ""
         if th is not None:
             image = f"<img alt='score' src='{_data_uri(thumbnail_png(th['vertices'], th['faces'], th['score']))}'>"

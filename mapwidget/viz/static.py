@@ -309,8 +309,10 @@ def plot_analysis(
     xy_n = draw_shape(ax_n, analysis.target, w_n, vmin, vmax, cmap, elev, azim, up=up, points=images)
     if lines and marked is not None:
         join_points(fig, ax_m, xy_m, ax_n, xy_n)
-    ax_m.set_title(_plain(_named("source M", analysis.source) + f": {label_m}"), fontsize=10)
-    ax_n.set_title(_plain(_named("target N", analysis.target) + f": {label_n}"), fontsize=10)
+    # the shape on one line, what it shows on the next: a long label (the shrink end's
+    # smooth counterpart) on one line ran into the next panel's title
+    ax_m.set_title(_plain(_named("source M", analysis.source) + f"\n{label_m}"), fontsize=10)
+    ax_n.set_title(_plain(_named("target N", analysis.target) + f"\n{label_n}"), fontsize=10)
     plot_singular_values(ax_s, analysis.singular_values, selected=index)
     ax_s.set_title(sv_title(analysis), fontsize=10)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
@@ -586,7 +588,7 @@ def plot_diagnosis(
         f"region {i + 1}: {100 * r.area_fraction:.1f}% of M, score {r.mean_score:.1f}, {r.dominant}"
         for i, r in enumerate(d.regions[:shown])
     ]
-    verdict = "FLIPPED" if d.flipped else "orientation kept"
+    verdict = {"kept": "orientation kept", "unclear": "orientation UNCLEAR", "mirrored": "FLIPPED"}[d.verdict]
     lines.append(f"{100 * d.orientation:.0f}% of triangles reversed: {verdict}")
     fig.text(0.01, 0.0, _plain("\n".join(lines)), fontsize=7, ha="left", va="bottom")
     if t_true is not None:
