@@ -124,8 +124,14 @@ def _factor(W, mass, sigma):
     LDLᵀ in disguise, so by Sylvester's law of inertia the negative diagonal
     entries of U count the eigenvalues below σ. That count is what lets the
     slicing solver prove that no eigenpair was missed.
+
+    Returns
+    -------
+    lu : scipy.sparse.linalg.SuperLU
+    sigma : float
+        The shift factored (nudged off an eigenvalue if it hit one).
+    below : int or None
     """
-    n = W.shape[0]
     for _ in range(3):
         A = (W - sigma * sp.diags(mass)).tocsc()
         try:
@@ -137,8 +143,7 @@ def _factor(W, mass, sigma):
     else:
         lu = sla.splu(A, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
         below = None
-    op = sla.LinearOperator((n, n), matvec=lu.solve, matmat=lu.solve, dtype=np.float64)
-    return op, sigma, below
+    return lu, sigma, below
 
 
 def residuals(W, mass, vals, vecs):
@@ -150,48 +155,100 @@ def residuals(W, mass, vals, vecs):
 
 #: Largest residual accepted from one ARPACK band before its shift is moved.
 BAND_RESIDUAL = 1e-9
+#: How each slicing band asks ARPACK: ``"standard"`` solves ``A y = λ y`` with
+#: ``A = F^-½ W F^-½`` (F is diagonal, so ``(A − σI)⁻¹ = F^½ (W − σF)⁻¹ F^½``
+#: reuses the same LU, and ARPACK does plain inner products instead of
+#: F-weighted ones); ``"generalized"`` is ``eigsh(W, M=F)``, the field's call.
+BAND_FORM = "standard"
+#: ARPACK's tolerance in a slicing band. ARPACK stops when each Ritz value of the
+#: shift-inverted operator is within ``tol`` (relative) of converged; the band's
+#: pairs must still pass :data:`BAND_RESIDUAL`, checked here on ``W φ = λ F φ``
+#: itself, and a band that does not is solved again at ``tol = 0`` (machine
+#: precision) before its shift is moved. 1e-8 passes that check on every mesh of
+#: the test data, with eigenvalues within 1e-12 of ``tol = 0``'s
+#: (``benchmarks/eigensolver.py``).
+BAND_TOL = 1e-8
 
 
-def _eigsh_band(W, mass, k, sigma, tol=0.0, deflate=None):
-    """The k eigenpairs nearest σ, optionally in the F-complement of ``deflate``.
+def _band_operators(W, mass, lu, form, deflate):
+    """ARPACK's ``A``, ``OPinv`` and the map from its vectors to φ, for ``form``.
 
-    A shift that falls on an eigenvalue makes the factorisation nearly
-    singular and ARPACK's answers unreliable, so the residuals are checked
-    and the shift is moved off by a fraction of the spacing when they are poor.
+    ``deflate`` (F-orthonormal φ's) are projected out of the operator's range.
     """
     n = W.shape[0]
-    for attempt in range(4):
-        opinv, sigma, below = _factor(W, mass, sigma)
-        v0 = _start_vector(n)
-        if deflate is not None and deflate.shape[1]:
-            X = deflate
-            MX = mass[:, None] * X
-            solve = opinv.matvec
-
-            def apply(y, X=X, MX=MX, solve=solve):
-                z = solve(y)
-                return z - X @ (MX.T @ z)
-
-            opinv = sla.LinearOperator((n, n), matvec=apply, dtype=np.float64)
-            v0 = v0 - X @ (MX.T @ v0)
-        try:
-            vals, vecs = sla.eigsh(W, k=k, M=sp.diags(mass), sigma=sigma, which="LM", OPinv=opinv, v0=v0, tol=tol)
-        except sla.ArpackNoConvergence as exc:
-            raise RuntimeError(
-                f"ARPACK did not converge for {k} pairs near {sigma:.4g} on a problem of size {n}; "
-                "try solver='dense' for small meshes or a smaller k"
-            ) from exc
-        order = np.argsort(vals)
-        vals, vecs = vals[order], vecs[:, order]
-        if residuals(W, mass, vals, vecs).max() <= BAND_RESIDUAL:
-            break
-        spacing = np.ptp(vals) / max(k - 1, 1) or 1e-3 * (abs(sigma) + 1.0)
-        sigma = sigma + (0.31 + 0.17 * attempt) * spacing
+    if form == "generalized":
+        to_phi = np.asarray
+        solve = lu.solve
+        A, M = W, sp.diags(mass)
+        X = None if deflate is None or not deflate.shape[1] else deflate
+        FX = None if X is None else mass[:, None] * X
     else:
-        raise RuntimeError(
-            f"ARPACK gave inaccurate pairs near {sigma:.4g} even after moving the shift; use solver='eigsh'"
-        )
-    return vals, vecs, sigma, below
+        root = np.sqrt(mass)
+
+        def to_phi(y, root=root):
+            return y / (root[:, None] if y.ndim == 2 else root)
+
+        def solve(y, root=root):
+            r = root[:, None] if y.ndim == 2 else root
+            return r * lu.solve(r * y)
+
+        def standard(y, root=root):
+            r = root[:, None] if y.ndim == 2 else root
+            return (W @ (y / r)) / r
+
+        A = sla.LinearOperator((n, n), matvec=standard, matmat=standard, dtype=np.float64)
+        M = None
+        # in this form φ's F-orthonormality is plain orthonormality of F^½ φ
+        X = None if deflate is None or not deflate.shape[1] else root[:, None] * deflate
+        FX = X
+    if X is None:
+        opinv = sla.LinearOperator((n, n), matvec=solve, matmat=solve, dtype=np.float64)
+    else:
+
+        def project(y, X=X, FX=FX, solve=solve):
+            z = solve(y)
+            return z - X @ (FX.T @ z)
+
+        opinv = sla.LinearOperator((n, n), matvec=project, dtype=np.float64)
+    return A, M, opinv, to_phi, X, FX
+
+
+def _eigsh_band(W, mass, k, sigma, tol=None, deflate=None, form=None):
+    """The k eigenpairs nearest σ, optionally in the F-complement of ``deflate``.
+
+    ``form`` and ``tol`` default to :data:`BAND_FORM` and :data:`BAND_TOL`.
+    A shift that falls on an eigenvalue makes the factorisation nearly
+    singular and ARPACK's answers unreliable, so the residuals are checked; a
+    band that fails is solved again at ``tol = 0``, and then with the shift
+    moved off by a fraction of the spacing.
+    """
+    n = W.shape[0]
+    form = BAND_FORM if form is None else form
+    tol = BAND_TOL if tol is None else tol
+    tols = [tol] if tol == 0 else [tol, 0.0]
+    sigma_asked = sigma
+    for attempt in range(4):
+        lu, sigma, below = _factor(W, mass, sigma)
+        A, M, opinv, to_phi, X, FX = _band_operators(W, mass, lu, form, deflate)
+        v0 = _start_vector(n) * (1.0 if form == "generalized" else np.sqrt(mass))
+        if X is not None:
+            v0 = v0 - X @ (FX.T @ v0)
+        for this_tol in tols:
+            try:
+                vals, ritz = sla.eigsh(A, k=k, M=M, sigma=sigma, which="LM", OPinv=opinv, v0=v0, tol=this_tol)
+            except sla.ArpackNoConvergence as exc:
+                raise RuntimeError(
+                    f"ARPACK did not converge for {k} pairs near {sigma:.4g} on a problem of size {n}; "
+                    "try solver='dense' for small meshes or a smaller k"
+                ) from exc
+            order = np.argsort(vals)
+            vals, vecs = vals[order], to_phi(ritz[:, order])
+            if residuals(W, mass, vals, vecs).max() <= BAND_RESIDUAL:
+                return vals, vecs, sigma, below
+        tols = [0.0]  # a tolerance did not do: machine precision from here on
+        spacing = np.ptp(vals) / max(k - 1, 1) or 1e-3 * (abs(sigma_asked) + 1.0)
+        sigma = sigma + (0.31 + 0.17 * attempt) * spacing
+    raise RuntimeError(f"ARPACK gave inaccurate pairs near {sigma:.4g} even after moving the shift; use solver='eigsh'")
 
 
 def _cut_in_gap(vals, lower, upper, rel=1e-7):
@@ -228,10 +285,14 @@ class _Band:
         return (self.vals.size - 1) / max(self.vals[-1] - self.vals[0], 1e-300)
 
 
-def _solve_bands(W, mass, band, sigmas, n_jobs, scale):
-    calls = [(W, mass, band, s) for s in sigmas]
+def _solve_bands(W, mass, band, sigmas, n_jobs, scale, tol=None):
+    calls = [(W, mass, band, s, tol) for s in sigmas]
     out = parallel_calls(_eigsh_band, calls, 1 if len(sigmas) == 1 else n_jobs)
     return [_Band(v, x, s, b, scale) for v, x, s, b in out]
+
+
+class _Imprecise(Exception):
+    """A band solved to a tolerance left a cluster unresolved: the solve is redone at machine precision."""
 
 
 def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
@@ -268,18 +329,42 @@ def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
     -------
     eigenvalues : (k,) ndarray
     eigenvectors : (n, k) ndarray
+
+    Notes
+    -----
+    Bands are solved to :data:`BAND_TOL`. A band's guarantee (every eigenvalue
+    within its radius) needs ARPACK to have found every copy of a repeated
+    eigenvalue, which it does only at machine precision, from round-off; when
+    a cluster fills the overlap of two bands, or the inertia counts find a pair
+    missing, the whole solve is redone with ``tol = 0`` (exactly symmetric
+    meshes such as a sphere; the real meshes of the test data never need it).
     """
     n = W.shape[0]
-    scale = 1.0 / float(mass.sum())  # eigenvalues scale as 1 / area
     n_jobs = default_jobs() if n_jobs is None else int(n_jobs)
+    counted_before = 0
     if progress is not None:
         # the caller's bar may have counted steps of its own already
         counted_before = progress.n
         progress.total = (progress.total or 0) + k
         progress.refresh()
+    try:
+        vals, vecs = _slicing(W, mass, k, band, n_jobs, progress, BAND_TOL)
+    except _Imprecise:
+        if progress is not None:
+            progress.n = counted_before
+            progress.refresh()
+        vals, vecs = _slicing(W, mass, k, band, n_jobs, progress, 0.0)
+    if progress is not None:
+        progress.update(counted_before + k - progress.n)
+    return vals, vecs
+
+
+def _slicing(W, mass, k, band, n_jobs, progress, tol):
+    n = W.shape[0]
+    scale = 1.0 / float(mass.sum())  # eigenvalues scale as 1 / area
     band = int(min(max(band, 10), n - 1))
     if k <= band:
-        vals, vecs, _, _ = _eigsh_band(W, mass, k, -0.01 * scale)
+        vals, vecs, _, _ = _eigsh_band(W, mass, k, -0.01 * scale, tol=tol)
         if progress is not None:
             progress.update(k)
         return vals, vecs
@@ -291,7 +376,7 @@ def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
     first = [4.0 * np.pi * 0.25 * band * scale]
     if n_jobs > 1:
         first.append(4.0 * np.pi * 1.3 * band * scale)
-    bands = _solve_bands(W, mass, band, first, n_jobs, scale)
+    bands = _solve_bands(W, mass, band, first, n_jobs, scale, tol)
     found = _Accepted()
     boundary = -np.inf  # every eigenvalue below it has been accepted
     checkpoints = []  # (σ, number of eigenvalues below σ, band) from each factorisation
@@ -319,24 +404,26 @@ def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
             radius = 0.5 * size / cur.density
             start = cur.hi + 0.85 * radius
             sigmas = [start + 1.7 * radius * j for j in range(n_new)]
-            bands += _solve_bands(W, mass, size, sigmas, n_jobs, scale)
+            bands += _solve_bands(W, mass, size, sigmas, n_jobs, scale, tol)
         nxt = bands[i + 1]
         cut = _cut_in_gap(cur.vals, max(boundary, nxt.lo), cur.hi) if nxt.lo < cur.hi else None
         if cut is None:
             if nxt.lo < cur.hi:
+                if tol != 0:
+                    raise _Imprecise  # a cluster: its copies may be missing, so its radius is not to be trusted
                 # they overlap but a cluster fills the overlap: a wider band across it
                 wide = min(2 * max(cur.vals.size, nxt.vals.size), n - 1)
-                bands.insert(i + 1, _solve_bands(W, mass, wide, [cur.hi + 0.13 * cur.radius], 1, scale)[0])
+                bands.insert(i + 1, _solve_bands(W, mass, wide, [cur.hi + 0.13 * cur.radius], 1, scale, tol)[0])
             else:
                 # a gap between the bands: one more band where they should meet
-                bands.insert(i + 1, _solve_bands(W, mass, band, [0.5 * (cur.hi + nxt.lo)], 1, scale)[0])
+                bands.insert(i + 1, _solve_bands(W, mass, band, [0.5 * (cur.hi + nxt.lo)], 1, scale, tol)[0])
             continue
         take = np.flatnonzero((cur.vals > boundary) & (cur.vals < cut))
         found.add(cur.vals[take], cur.vecs[:, take])
         if progress is not None:
             progress.update(take.size)
         boundary = cut
-        _verify(W, mass, found, [c for c in checkpoints if c[0] < boundary], band)
+        _verify(W, mass, found, [c for c in checkpoints if c[0] < boundary], band, strict=tol == 0)
         checkpoints = [c for c in checkpoints if c[0] >= boundary]
         bands[i] = None  # free the band's vectors
         i += 1
@@ -349,11 +436,9 @@ def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
     if stop is not None and above[0] - last > 1e-7 * abs(last):
         _, _, below = _factor(W, mass, stop)
         if below is not None:
-            _verify(W, mass, found, [(stop, below, final)], band, extra=above[above < stop])
+            _verify(W, mass, found, [(stop, below, final)], band, extra=above[above < stop], strict=tol == 0)
     checkpoints = [c for c in checkpoints if c[0] < last]
-    _verify(W, mass, found, checkpoints, band)
-    if progress is not None:
-        progress.update(counted_before + k - progress.n)
+    _verify(W, mass, found, checkpoints, band, strict=tol == 0)
     vals, vecs = found.sorted()
     return vals[:k], vecs[:, :k]
 
@@ -382,13 +467,15 @@ class _Accepted:
         return vals[order], vecs[:, order]
 
 
-def _verify(W, mass, found, checkpoints, band, extra=()):
+def _verify(W, mass, found, checkpoints, band, extra=(), strict=True):
     """Check the inertia counts; recover pairs that ARPACK missed.
 
     A single-vector Krylov method can miss copies of an exactly repeated
     eigenvalue (a symmetric mesh). If fewer pairs than the count lie below a
     checkpoint σ, the band about σ is solved again in the F-complement of the
-    pairs it already has, which brings the missing copies forward.
+    pairs it already has, which brings the missing copies forward. Not
+    ``strict`` (bands solved to a tolerance), a missing pair raises
+    :class:`_Imprecise` instead: the solve is redone at machine precision.
     """
     extra = np.asarray(extra)
 
@@ -404,10 +491,13 @@ def _verify(W, mass, found, checkpoints, band, extra=()):
                 raise RuntimeError(
                     f"spectrum slicing found {have} eigenvalues below {sigma:.6g} but the inertia count is {below}"
                 )
+            if not strict:
+                raise _Imprecise
             vals, vecs = found.sorted()
             near = (vals > bnd.lo) & (vals < bnd.hi)
+            # missing copies of a repeated eigenvalue emerge from round-off only: machine precision here
             new_vals, new_vecs, _, _ = _eigsh_band(
-                W, mass, min(band, W.shape[0] - 1 - int(near.sum())), sigma, deflate=vecs[:, near]
+                W, mass, min(band, W.shape[0] - 1 - int(near.sum())), sigma, tol=0.0, deflate=vecs[:, near]
             )
             keep = (new_vals > bnd.lo) & (new_vals < min(bnd.hi, vals.max()))
             if not keep.any():
@@ -462,7 +552,9 @@ def solve_eigenproblem(W, mass, k, solver="auto", sigma=None, progress=None):
         vals, vecs = la.eigh(A, subset_by_index=[0, k - 1], driver="evr")
         vecs = vecs * d[:, None]
     elif solver == "eigsh":
-        vals, vecs, _, _ = _eigsh_band(W, mass, k, -0.01 / float(mass.sum()) if sigma is None else sigma)
+        # the reference: ARPACK on the generalized problem at machine precision, as pyFM and geomfum call it
+        shift = -0.01 / float(mass.sum()) if sigma is None else sigma
+        vals, vecs, _, _ = _eigsh_band(W, mass, k, shift, tol=0.0, form="generalized")
         vecs = mass_orthonormalize(vecs, mass)
     else:
         vals, vecs = slicing_eigenpairs(W, mass, k, progress=progress)

@@ -14,6 +14,7 @@ chromium; ``scripts/test.sh`` installs both).
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import tempfile
@@ -42,6 +43,11 @@ def inspector_screenshot(path: Path) -> None:
             if cell.cell_type == "code":
                 cell.outputs, cell.execution_count = [], None
         nbformat.write(nb, root / "quickstart.ipynb")
+        # JupyterLab would ask, in a toast over the picture, whether to fetch its news
+        settings = root / "lab-settings" / "@jupyterlab" / "apputils-extension"
+        settings.mkdir(parents=True)
+        (settings / "notification.jupyterlab-settings").write_text('{"fetchNews": "false"}')
+        os.environ["JUPYTERLAB_SETTINGS_DIR"] = str(root / "lab-settings")
         proc, base = start_jupyter(root, "lab", root / "cache")
         try:
             with sync_playwright() as p:

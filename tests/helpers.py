@@ -42,7 +42,11 @@ def fresh_venv(path, drop=()):
 
     run_checked([sys.executable, "-m", "venv", path])
     bindir = Path(path) / "bin"
-    env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONPATH", *drop)}
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if k not in ("VIRTUAL_ENV", "PYTHONPATH", *drop) and not k.startswith("PYTEST_XDIST")
+    }
     env.update(
         PATH=f"{bindir}{os.pathsep}{env.get('PATH', '')}", PIP_DISABLE_PIP_VERSION_CHECK="1", MAPWIDGET_PROGRESS="off"
     )
@@ -67,7 +71,10 @@ def session_cache(tmp_path_factory):
     are written to a temporary file and renamed, so concurrent writers are safe).
     """
     base = tmp_path_factory.getbasetemp()
-    return (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "cache"
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    # a worker's base folder is <session>/popen-<worker>; anything else (a pytest run in a
+    # subprocess of a worker, which inherits the variable) has a session of its own
+    return (base.parent if worker and base.name == f"popen-{worker}" else base) / "cache"
 
 
 def start_jupyter(root, front_end, cache, progress=False):

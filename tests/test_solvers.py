@@ -121,7 +121,9 @@ def test_parallel_bands_run_with_the_cores_shared_out(monkeypatch):
 
     monkeypatch.setattr(parallel, "limited_blas", record)
     monkeypatch.setattr(
-        solvers, "_eigsh_band", lambda W, mass, k, sigma: (np.arange(3.0) + sigma, np.eye(W.shape[0], 3), sigma, None)
+        solvers,
+        "_eigsh_band",
+        lambda W, mass, k, sigma, tol=None: (np.arange(3.0) + sigma, np.eye(W.shape[0], 3), sigma, None),
     )
     monkeypatch.setattr(parallel.os, "cpu_count", lambda: 2)
     W, m = _problem(datasets.icosphere(2))
