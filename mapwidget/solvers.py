@@ -339,7 +339,6 @@ def slicing_eigenpairs(W, mass, k, band=BAND_SIZE, n_jobs=None, progress=None):
     missing, the whole solve is redone with ``tol = 0`` (exactly symmetric
     meshes such as a sphere; the real meshes of the test data never need it).
     """
-    n = W.shape[0]
     n_jobs = default_jobs() if n_jobs is None else int(n_jobs)
     counted_before = 0
     if progress is not None:
