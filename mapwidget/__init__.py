@@ -46,6 +46,7 @@ _VIZ = {
     "save_ply",
     "save_html",
     "to_polyscope",
+    "renderers",
 }
 
 
@@ -117,4 +118,5 @@ __all__ = [
     "save_html",
     "to_polyscope",
     "CompareInspector",
+    "renderers",
 ]

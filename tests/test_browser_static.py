@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import launch_chromium, require_chromium, session_cache, start_jupyter, stop_jupyter
+from helpers import launch_chromium, require_chromium, session_cache, shutdown_kernels, start_jupyter, stop_jupyter
 
 pytestmark = pytest.mark.ui
 
@@ -70,3 +70,4 @@ def test_committed_notebook_shows_its_pictures_unrun(server, browser, path):
         assert images.count() == expected, (front_end, path.name, images.count(), expected, widgets)
     finally:
         page.close()
+        shutdown_kernels(base)  # opening a notebook starts a kernel; this test needs none of them

@@ -28,6 +28,22 @@ PIXELS = """(id) => {
 }"""
 
 
+# pixels of a canvas's outermost two rows and columns that are not background: a shape cut by the frame
+EDGE = """(id) => {
+  const c = document.getElementById(id), t = document.createElement("canvas");
+  t.width = c.width; t.height = c.height;
+  const g = t.getContext("2d"); g.drawImage(c, 0, 0);
+  const d = g.getImageData(0, 0, t.width, t.height).data;
+  let n = 0;
+  for (let y = 0; y < t.height; y++) for (let x = 0; x < t.width; x++) {
+    if (x > 1 && y > 1 && x < t.width - 2 && y < t.height - 2) continue;
+    const i = 4 * (y * t.width + x);
+    if (Math.abs(d[i] - 233) + Math.abs(d[i + 1] - 235) + Math.abs(d[i + 2] - 239) > 30) n++;
+  }
+  return n;
+}"""
+
+
 @pytest.fixture(scope="module")
 def page_file(tmp_path_factory):
     d = datasets.demo_pair(subdivisions=3)
@@ -93,7 +109,7 @@ def test_the_page_works_offline_in_chromium(page_file):
         after = page.evaluate(PIXELS, "canvas-source")
         assert after[1] != source[1]  # the control changed the colours
         assert "Φ_M U20" in page.text_content("#barlabel")  # the shrink end is labelled as such
-        page.check("#global")
+        page.select_option("#which", label="global view (XYZ colour transfer)")
         page.wait_for_timeout(300)
         assert page.evaluate(PIXELS, "canvas-source")[1] != after[1]
         assert "global view" in page.text_content("#barlabel")
@@ -106,6 +122,16 @@ def test_the_page_works_offline_in_chromium(page_file):
         page.mouse.up()
         page.wait_for_timeout(200)
         assert page.evaluate(PIXELS, "canvas-target")[1] != before_drag
+        # framed: no shape touches its canvas's edge, whichever way the orbit turns it (the
+        # creature is long: the tail and the head left the frame before)
+        for step in range(6):
+            for canvas in ("canvas-source", "canvas-target"):
+                assert page.evaluate(EDGE, canvas) == 0, (step, canvas)
+            page.mouse.move(box["x"] + 200, box["y"] + 190)
+            page.mouse.down()
+            page.mouse.move(box["x"] + 260, box["y"] + 150, steps=3)
+            page.mouse.up()
+            page.wait_for_timeout(150)
         assert NAME in page.text_content("#title") and page.locator("img").count() == 0
         browser.close()
     assert errors == [] and dialogs == [] and console_errors == [] and outside == []
@@ -123,6 +149,9 @@ def test_inspector_save_html_starts_at_its_view(tmp_path):
     import json
 
     payload = json.loads(data)
-    assert payload["cmap"] == "viridis"
-    assert payload["functions"][payload["selected"]]["position"] == ins.analysis.k - 1
+    shown = payload["states"][payload["start"]]
+    assert shown["bar"]["cmap"] == "viridis" and "viridis" in payload["luts"]
+    assert shown["selected"] == ins.analysis.k - 1
     assert np.allclose(payload["singular_values"], ins.analysis.singular_values)
+    # the inspector's page carries its other views too
+    assert {"global view (XYZ colour transfer)", "regions", "score"} <= {s["label"] for s in payload["states"]}

@@ -8,6 +8,7 @@ import importlib
 from .deps import require
 from .export import save_ply, to_polyscope
 from .html import save_html
+from .rendering import renderers
 from .static import plot_analysis, plot_diagnosis, plot_error_curves, plot_shapes
 
 __all__ = [
@@ -17,6 +18,7 @@ __all__ = [
     "plot_diagnosis",
     "save_ply",
     "save_html",
+    "renderers",
     "to_polyscope",
     "CompareInspector",
     "MapInspector",

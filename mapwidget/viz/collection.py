@@ -13,6 +13,7 @@ from ..correspondence import analyze_collection
 from .camera import checked_up, up_axis
 from .colors import DEFAULT_CMAP
 from .display import Paint, joint_paint
+from .html import Pane, document, paint_state
 from .model import ColourState
 from .plot import agg_figure, canvas_png
 from .scene import ShapeView
@@ -167,6 +168,31 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         if i not in self._source_views:
             self._source_views[i] = ShapeView(self.collection.sources[i], *self._size, up=self.up)
         return self._source_views[i]
+
+    def page(self, n_functions: int = 10) -> str:
+        """One self-contained, offline HTML page: the first ``n_functions`` joint functions, each on
+        the target and on the source of the map shown with it (``map_index``, or the most distorting)."""
+        c = self.collection
+        js = list(dict.fromkeys([*range(min(int(n_functions), c.k)), self.function - 1]))
+        shown = {j: (self.map_index if self.map_index is not None else c.most_distorting(j)) for j in js}
+        sources = sorted(set(shown.values()))
+        panes = [Pane(f"source-{i}", f"map {i}", c.sources[i]) for i in sources] + [Pane("target", "target", c.target)]
+        states = []
+        for j in js:
+            p = joint_paint(c, j, shown[j], cmap=self.cmap, color_range=self.color_range)
+            label = f"joint function w{j + 1}: s = {c.singular_values[j]:.3f}, shown on map {shown[j]}"
+            states.append(
+                paint_state(p, {"source": f"source-{shown[j]}", "target": "target"}, label, "joint functions", j)
+            )
+        return document(
+            f"{c.n_maps} maps -> {c.target.name or 'target'}",
+            panes,
+            states,
+            start=js.index(self.function - 1),
+            singular_values=c.singular_values,
+            k=c.k,
+            up=self.up,
+        )
 
     def _snapshot_figure(self):
         c = self.collection

@@ -16,6 +16,7 @@ from ..spectrum import BasisStore
 from .camera import checked_up, up_axis
 from .colors import DEFAULT_CMAP, SCORE_CMAP, shared_range
 from .display import Paint, indicator_paint, regions_paint, score_paint, score_range
+from .html import DEFAULT_FUNCTIONS, Pane, State, document
 from .model import SelectionState, one_of
 from .scene import ShapeView
 from .static import plot_shapes
@@ -74,14 +75,23 @@ class CompareModel(SelectionState):
     def _valid_view(self, proposal):
         return one_of("view", proposal["value"], self.VIEWS)
 
-    def paints(self) -> list[Paint]:
-        """What each map's column paints, all under one colour range (:mod:`mapwidget.viz.display`)."""
-        if self.view == "regions":
+    def paints(self, view: str | None = None, end: str | None = None, index: int | None = None) -> list[Paint]:
+        """What each map's column paints, all under one colour range (:mod:`mapwidget.viz.display`).
+
+        ``view``, ``end`` and ``index`` default to the traits'.
+        """
+        view = self.view if view is None else view
+        if view == "regions":
             return [regions_paint(d) for d in self.diagnoses]
-        if self.view == "score":
+        if view == "score":
             lo_hi = score_range(np.concatenate([d.score for d in self.diagnoses]))
             return [score_paint(d, color_range=lo_hi) for d in self.diagnoses]
-        paints = [indicator_paint(d.analysis, self.position(d.analysis.k), cmap=self.cmap) for d in self.diagnoses]
+        end = self.end if end is None else end
+        i = (self.index if index is None else index) - 1
+        paints = [
+            indicator_paint(d.analysis, i if end == "stretch" else d.analysis.k - 1 - i, cmap=self.cmap)
+            for d in self.diagnoses
+        ]
         if self.color_range is None:
             lo_hi = shared_range(*[v for p in paints for v in (p.source, p.target)])
         else:
@@ -157,6 +167,50 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
 
     def __repr__(self):
         return f"<CompareInspector {len(self.names)} maps: {', '.join(self.names)}; {self.view}>"
+
+    def page(self, n_functions: int = DEFAULT_FUNCTIONS) -> str:
+        """One self-contained, offline HTML page: every map's column, their indicators
+        (``n_functions`` from each end) under one scale, the score and the regions."""
+        first = self.diagnoses[0]
+        panes = []
+        for i, (name, d) in enumerate(zip(self.names, self.diagnoses)):
+            panes += [
+                Pane(f"source-{i}", f"{name}: source", d.source),
+                Pane(f"target-{i}", f"{name}: target", d.target),
+            ]
+        k = min(d.analysis.k for d in self.diagnoses)
+        r = min(int(n_functions), k)
+        positions = [(end, i) for end in ("stretch", "shrink") for i in range(1, r + 1)]
+        current = (self.end, self.index)
+        if current not in positions:
+            positions.append(current)
+        states = [
+            self._state(f"{end}: #{i} of each map", "indicators", self.paints("indicators", end, i))
+            for end, i in positions
+        ]
+        start = positions.index(current)
+        for view in ("score", "regions"):
+            if view == self.view:
+                start = len(states)
+            states.append(self._state(view, "views", self.paints(view)))
+        return document(
+            f"{len(self.names)} maps of {first.source.name or 'source'} -> {first.target.name or 'target'}",
+            panes,
+            states,
+            start=start,
+            up=self.up,
+        )
+
+    def _state(self, label, group, paints):
+        colors, labels = {}, {}
+        for i, p in enumerate(paints):
+            src, tgt = p.colors()
+            colors[f"source-{i}"], colors[f"target-{i}"] = src, tgt
+            labels[f"source-{i}"], labels[f"target-{i}"] = p.source_label, p.target_label
+        first = paints[0]
+        bar = None if first.range is None or first.cmap is None else (first.cmap, *first.range)
+        what = {"indicators": "indicator values", "views": label}[group]
+        return State(label, group, colors, labels, bar, f"{what}, one scale for every map")
 
     def _snapshot_figure(self):
         if self.view == "regions":  # the picture shows each source's score, on one scale for every map

@@ -1,15 +1,20 @@
-"""One self-contained HTML file of an analysis: both shapes in WebGL, offline.
+"""Self-contained HTML pages of shapes in WebGL, offline: ``save_html`` and the ``"html"`` renderer.
 
 three.js (r160, MIT, vendored from the npm package ``three`` with its licence
 in ``vendor/``) and a small viewer are inlined, the data are embedded as
-base64 typed arrays, and nothing is fetched: the page works from ``file://``
-without a network. Names from files are set as text (``textContent``), never
+base64 typed arrays, and nothing is fetched: a page works from ``file://``
+without a network, and inline in a notebook output (an ``<iframe srcdoc>``,
+:func:`iframe`). Names from files are set as text (``textContent``), never
 parsed as markup.
 
-The page offers what the inspector's main view does: both shapes under one
-colour scale with its bar, linked orbit cameras (drag to turn, wheel to zoom),
-a menu over the top and bottom indicators with their singular values, the
-global view (XYZ colour transfer) and the singular-value plot.
+A page is a row of *panes* (one shape each) and a menu of *states*: what each
+pane shows in one view (per-vertex colours, already painted by
+:mod:`mapwidget.viz.display`, so a page shows what every other view shows),
+which panes are visible, their labels, the colour bar and the singular value
+marked in the plot. Orbit cameras are linked (drag to turn, wheel to zoom).
+:func:`save_html` writes the page of an analysis: both shapes, the top and
+bottom indicators, the global view and the singular-value plot; the inspectors
+build theirs with their own views (``MapInspector.page()``).
 """
 
 from __future__ import annotations
@@ -18,22 +23,75 @@ import base64
 import html
 import json
 import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from importlib import resources
 
 import numpy as np
 
 from ..analysis import MapAnalysis
 from ..geometry import vertex_normals
+from ..shape import Shape
 from .camera import checked_up, unit_frame, up_axis
 from .colors import DEFAULT_CMAP
 from .deps import require
-from .display import global_paint, indicator_paint, indicator_position, needs_shapes
+from .display import Paint, global_paint, indicator_paint, indicator_position, needs_shapes
 
-__all__ = ["save_html", "DEFAULT_FUNCTIONS"]
+__all__ = [
+    "save_html",
+    "page",
+    "document",
+    "write_page",
+    "iframe",
+    "Pane",
+    "State",
+    "paint_state",
+    "indicator_states",
+    "DEFAULT_FUNCTIONS",
+]
 
 #: Indicators written from each end of the spectrum (stretch and shrink).
 DEFAULT_FUNCTIONS = 5
 _THREE_WARNING = 'console.warn(\'Scripts "build/three.js" and "build/three.min.js" are deprecated'
+
+
+@dataclass(frozen=True)
+class Pane:
+    """One shape of a page: ``id`` names its canvas (``canvas-<id>``), ``title`` its role."""
+
+    id: str
+    title: str
+    shape: Shape
+
+
+@dataclass(frozen=True)
+class State:
+    """What a page shows in one entry of its menu.
+
+    Attributes
+    ----------
+    label : str
+        The menu entry.
+    group : str
+        The menu group it is listed under ("indicators", "views").
+    colors : mapping of pane id to (n, 3) RGB in [0, 1]
+        The colours of each visible pane.
+    labels : mapping of pane id to str
+        What each pane shows, after its title.
+    bar : (cmap, low, high) or None
+        The colour bar, or none for categorical colours.
+    bar_label : str
+    selected : int or None
+        The singular value to mark (0-based), if any.
+    """
+
+    label: str
+    group: str
+    colors: Mapping[str, np.ndarray]
+    labels: Mapping[str, str] = field(default_factory=dict)
+    bar: tuple[str, float, float] | None = None
+    bar_label: str = ""
+    selected: int | None = None
 
 
 def _b64(array, dtype):
@@ -48,15 +106,100 @@ def _three_js():
     return code
 
 
-def _shape_data(shape, up):
-    positions = unit_frame(shape.vertices, up)
+def _shape_data(pane, up):
+    positions = unit_frame(pane.shape.vertices, up)
     return {
-        "name": shape.name or "",
-        "n": int(shape.n_vertices),
+        "id": pane.id,
+        "title": pane.title,
+        "name": pane.shape.name or "",
+        "n": int(pane.shape.n_vertices),
         "positions": _b64(positions, "<f4"),
-        "normals": _b64(vertex_normals(positions, shape.faces), "<f4"),
-        "index": _b64(shape.faces.ravel(), "<u4"),
+        "normals": _b64(vertex_normals(positions, pane.shape.faces), "<f4"),
+        "index": _b64(pane.shape.faces.ravel(), "<u4"),
     }
+
+
+def paint_state(paint: Paint, panes: Mapping[str, str], label: str, group: str, selected: int | None = None) -> State:
+    """A :class:`State` from a :class:`~mapwidget.viz.display.Paint`: ``panes`` maps the
+    ``"source"`` and ``"target"`` sides of the paint to pane ids."""
+    src, tgt = paint.colors()
+    sides = {"source": (src, paint.source_label), "target": (tgt, paint.target_label)}
+    bar = None if paint.range is None or paint.cmap is None else (paint.cmap, *paint.range)
+    return State(
+        label,
+        group,
+        {pid: sides[side][0] for side, pid in panes.items()},
+        {pid: sides[side][1] for side, pid in panes.items()},
+        bar,
+        paint.bar_label,
+        selected,
+    )
+
+
+def indicator_states(
+    analysis: MapAnalysis,
+    positions: Sequence[int],
+    *,
+    panes: Mapping[str, str] | None = None,
+    cmap: str = DEFAULT_CMAP,
+    color_range: tuple[float, float] | None = None,
+    prefix: str = "",
+) -> list[State]:
+    """One state per indicator position, painted by :func:`mapwidget.viz.display.indicator_paint`."""
+    panes = {"source": "source", "target": "target"} if panes is None else panes
+    states = []
+    for j in positions:
+        paint = indicator_paint(analysis, j, cmap=cmap, color_range=color_range)
+        end = "stretch" if analysis.singular_values[j] >= 1 else "shrink"
+        label = f"{prefix}{end}: #{j + 1}, s = {analysis.singular_values[j]:.3f}"
+        states.append(paint_state(paint, panes, label, "indicators", selected=j))
+    return states
+
+
+def document(
+    title: str,
+    panes: Sequence[Pane],
+    states: Sequence[State],
+    *,
+    start: int = 0,
+    singular_values: Sequence[float] | np.ndarray | None = None,
+    k: int | None = None,
+    subtitle: str = "",
+    up: str = "+y",
+    canvas: tuple[int, int] | None = None,
+) -> str:
+    """The HTML text of one self-contained page (see the module docstring)."""
+    if not states:
+        raise ValueError("a page needs at least one state")
+    colormaps = require("matplotlib", "an HTML page").colormaps
+    cmaps = sorted({s.bar[0] for s in states if s.bar is not None})
+    luts = {c: _b64(np.rint(colormaps[c](np.linspace(0, 1, 256))[:, :3] * 255), "u1") for c in cmaps}
+    size = canvas or ((420, 380) if len(panes) <= 2 else (300, 270))
+    data = {
+        "title": title,
+        "subtitle": subtitle,
+        "k": k,
+        "canvas": list(size),
+        "panes": [_shape_data(p, up) for p in panes],
+        "states": [
+            {
+                "label": s.label,
+                "group": s.group,
+                "colors": {pid: _b64(np.rint(np.clip(rgb, 0, 1) * 255), "u1") for pid, rgb in s.colors.items()},
+                "labels": dict(s.labels),
+                "bar": None if s.bar is None else {"cmap": s.bar[0], "lo": float(s.bar[1]), "hi": float(s.bar[2])},
+                "bar_label": s.bar_label,
+                "selected": s.selected,
+            }
+            for s in states
+        ],
+        "luts": luts,
+        "singular_values": None if singular_values is None else [float(x) for x in singular_values],
+        "start": int(start),
+    }
+    # JSON inside <script>: "<" escaped so that no name can close the element
+    payload = json.dumps(data).replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
+    return _TEMPLATE.format(title=html.escape(title), three=_three_js(), data=payload, viewer=_VIEWER)
 
 
 def page(
@@ -66,54 +209,48 @@ def page(
     cmap: str = DEFAULT_CMAP,
     index: int = 0,
     up: str | None = None,
+    color_range: tuple[float, float] | None = None,
 ) -> str:
     """The HTML text of :func:`save_html`."""
     source, target = needs_shapes(analysis, "save_html")
     if analysis.map is None:
         raise ValueError("save_html needs the point map for its global view (an analysis from analyze_map)")
     up = up_axis(source, target) if up is None else checked_up(up)
-    colormaps = require("matplotlib", "save_html").colormaps
     start = indicator_position(analysis, index)
     r = min(int(n_functions), analysis.k)
     positions = list(dict.fromkeys([*range(r), *range(analysis.k - 1, analysis.k - 1 - r, -1)]))
-    functions = []
-    for j in positions:
-        paint = indicator_paint(analysis, j, cmap=cmap)
-        assert paint.range is not None
-        lo, hi = paint.range
-        end = "stretch" if analysis.singular_values[j] >= 1 else "shrink"
-        functions.append(
-            {
-                "label": f"{end}: #{j + 1}, s = {analysis.singular_values[j]:.3f}",
-                "position": j,
-                "source_label": paint.source_label,
-                "target_label": paint.target_label,
-                "lo": lo,
-                "hi": hi,
-                "source": _b64(paint.source, "<f4"),
-                "target": _b64(paint.target, "<f4"),
-            }
+    if start not in positions:
+        positions.append(start)
+    states = indicator_states(analysis, positions, cmap=cmap, color_range=color_range)
+    states.append(
+        paint_state(
+            global_paint(analysis),
+            {"source": "source", "target": "target"},
+            "global view (XYZ colour transfer)",
+            "views",
         )
-    xyz = global_paint(analysis)
-    src_rgb, tgt_rgb = xyz.colors()
-    lut = np.rint(colormaps[cmap](np.linspace(0, 1, 256))[:, :3] * 255)
-    data = {
-        "title": f"{source.name or 'source'} -> {target.name or 'target'}",
-        "k": analysis.k,
-        "operator": analysis.operator,
-        "singular_values": [float(x) for x in analysis.singular_values],
-        "source": _shape_data(source, up),
-        "target": _shape_data(target, up),
-        "functions": functions,
-        "selected": positions.index(start) if start in positions else 0,
-        "xyz": {"source": _b64(np.rint(src_rgb * 255), "u1"), "target": _b64(np.rint(tgt_rgb * 255), "u1")},
-        "lut": _b64(lut, "u1"),
-        "cmap": cmap,
-    }
-    # JSON inside <script>: "<" escaped so that no name can close the element
-    payload = json.dumps(data).replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
-    title = html.escape(data["title"])
-    return _TEMPLATE.format(title=title, three=_three_js(), data=payload, viewer=_VIEWER)
+    )
+    return document(
+        f"{source.name or 'source'} -> {target.name or 'target'}",
+        [Pane("source", "source M", source), Pane("target", "target N", target)],
+        states,
+        start=positions.index(start),
+        singular_values=analysis.singular_values,
+        k=analysis.k,
+        subtitle=f"k = {analysis.k}" + ("" if analysis.operator == "area" else f", {analysis.operator}"),
+        up=up,
+    )
+
+
+def write_page(text: str, path: str | os.PathLike) -> None:
+    """Write a page next to ``path`` and move it into place (no half-written file); its folder must exist."""
+    folder = os.path.dirname(os.path.abspath(os.fspath(path)))
+    if not os.path.isdir(folder):
+        raise ValueError(f"cannot write {path}: the folder {folder} does not exist")
+    tmp = f"{os.fspath(path)}.partial"
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
 
 
 def save_html(
@@ -135,7 +272,7 @@ def save_html(
     n_functions : int
         Indicators from each end (default 5 stretch and 5 shrink).
     cmap : str
-        A matplotlib colour map, sampled into the page.
+        A matplotlib colour map.
     index : int
         The indicator shown first (0 = top stretch, -1 = top shrink).
     up : str, optional
@@ -145,36 +282,36 @@ def save_html(
     folder = os.path.dirname(os.path.abspath(os.fspath(path)))
     if not os.path.isdir(folder):
         raise ValueError(f"cannot write {path}: the folder {folder} does not exist")
-    text = page(analysis, n_functions=n_functions, cmap=cmap, index=index, up=up)
-    tmp = f"{os.fspath(path)}.partial"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
+    write_page(page(analysis, n_functions=n_functions, cmap=cmap, index=index, up=up), path)
+
+
+def iframe(text: str, height: int = 720) -> str:
+    """A page inline, as notebook HTML: an ``<iframe srcdoc>`` whose scripts run in a sandbox of their own."""
+    return (
+        f'<iframe srcdoc="{html.escape(text, quote=True)}" sandbox="allow-scripts" '
+        f'style="width: 100%; height: {int(height)}px; border: 0"></iframe>'
+    )
 
 
 _TEMPLATE = """<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
 <style>
-body {{ font-family: sans-serif; margin: 16px; color: #222; }}
-.row {{ display: flex; gap: 12px; align-items: flex-start; flex-wrap: wrap; }}
+body {{ font-family: sans-serif; margin: 12px; color: #222; }}
+h2 {{ font-size: 17px; margin: 4px 0 8px; }}
+.row {{ display: flex; gap: 10px; align-items: flex-start; flex-wrap: wrap; }}
 .view canvas {{ background: #e9ebef; display: block; cursor: grab; }}
-.label {{ font-size: 13px; margin: 4px 0; }}
+.label {{ font-size: 13px; margin: 4px 0; max-width: 420px; }}
 #bar {{ display: flex; align-items: center; gap: 6px; font-size: 12px; margin: 8px 0; }}
 #controls {{ font-size: 13px; display: flex; gap: 16px; align-items: center; }}
 </style></head>
 <body>
 <h2 id="title"></h2>
-<div class="row">
-  <div class="view"><div class="label" id="label-source"></div><canvas id="canvas-source" width="420" height="380"></canvas></div>
-  <div class="view"><div class="label" id="label-target"></div><canvas id="canvas-target" width="420" height="380"></canvas></div>
-  <div><div class="label">singular values</div><canvas id="sv" width="360" height="260"></canvas></div>
-</div>
+<div class="row" id="panes"></div>
 <div id="bar"><span id="lo"></span><canvas id="colorbar" width="420" height="16"></canvas><span id="hi"></span>
 <span id="barlabel"></span></div>
 <div id="controls">
-  <label>indicator <select id="which"></select></label>
-  <label><input type="checkbox" id="global"> global view (XYZ colour transfer)</label>
-  <span>drag to turn both shapes, wheel to zoom</span>
+  <label>show <select id="which"></select></label>
+  <span>drag to turn the shapes together, wheel to zoom</span>
 </div>
 <script>{three}</script>
 <script type="application/json" id="data">{data}</script>
@@ -190,27 +327,42 @@ _VIEWER = r"""
     const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
     return new Type(bytes.buffer);
   }
-  const lut = decode(data.lut, Uint8Array);
-  const orbit = { theta: 0.37, phi: 1.28, dist: 2.9 };
+  const luts = {};
+  for (const name in data.luts) luts[name] = decode(data.luts[name], Uint8Array);
   const views = {};
-  function makeView(role) {
-    const shape = data[role];
-    const canvas = document.getElementById("canvas-" + role);
+  const [W, H] = data.canvas;
+  // each shape is centred and scaled to radius 1: from this distance its bounding sphere fits the
+  // canvas with a margin whichever way the orbit turns it (the narrower field of view decides)
+  const FOV = 36, half = (FOV / 2) * Math.PI / 180;
+  const narrow = Math.atan(Math.tan(half) * Math.min(1, W / H));
+  const fit = 1.08 / Math.sin(narrow);
+  const orbit = { theta: 0.37, phi: 1.28, dist: fit };
+  const row = document.getElementById("panes");
+  function makeView(pane) {
+    const box = document.createElement("div");
+    box.className = "view";
+    const label = document.createElement("div");
+    label.className = "label";
+    label.id = "label-" + pane.id;
+    const canvas = document.createElement("canvas");
+    canvas.id = "canvas-" + pane.id;
+    canvas.width = W; canvas.height = H;
+    box.appendChild(label); box.appendChild(canvas); row.appendChild(box);
     const renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true, preserveDrawingBuffer: true });
     renderer.setClearColor(0xe9ebef, 1);
     const scene = new THREE.Scene();
     const geometry = new THREE.BufferGeometry();
-    geometry.setAttribute("position", new THREE.BufferAttribute(decode(shape.positions, Float32Array), 3));
-    geometry.setAttribute("normal", new THREE.BufferAttribute(decode(shape.normals, Float32Array), 3));
-    const colors = new THREE.BufferAttribute(new Uint8Array(3 * shape.n).fill(204), 3, true);
+    geometry.setAttribute("position", new THREE.BufferAttribute(decode(pane.positions, Float32Array), 3));
+    geometry.setAttribute("normal", new THREE.BufferAttribute(decode(pane.normals, Float32Array), 3));
+    const colors = new THREE.BufferAttribute(new Uint8Array(3 * pane.n).fill(204), 3, true);
     geometry.setAttribute("color", colors);
-    geometry.setIndex(new THREE.BufferAttribute(decode(shape.index, Uint32Array), 1));
+    geometry.setIndex(new THREE.BufferAttribute(decode(pane.index, Uint32Array), 1));
     const material = new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide });
     scene.add(new THREE.Mesh(geometry, material));
     scene.add(new THREE.HemisphereLight(0xffffff, 0x1a1a1a, 2.8));
     scene.add(new THREE.AmbientLight(0xffffff, 0.45));
-    const camera = new THREE.PerspectiveCamera(36, canvas.width / canvas.height, 0.01, 100);
-    views[role] = { renderer, scene, camera, colors, n: shape.n };
+    const camera = new THREE.PerspectiveCamera(FOV, W / H, 0.01, 100);
+    views[pane.id] = { renderer, scene, camera, colors, box, label, pane };
     let drag = null;
     canvas.addEventListener("pointerdown", (e) => { drag = [e.clientX, e.clientY]; canvas.setPointerCapture(e.pointerId); });
     canvas.addEventListener("pointerup", () => { drag = null; });
@@ -223,13 +375,14 @@ _VIEWER = r"""
     });
     canvas.addEventListener("wheel", (e) => {
       e.preventDefault();
-      orbit.dist = Math.min(20, Math.max(1.2, orbit.dist * (e.deltaY > 0 ? 1.1 : 0.9)));
+      orbit.dist = Math.min(5 * fit, Math.max(1.2, orbit.dist * (e.deltaY > 0 ? 1.1 : 0.9)));
       renderAll();
     }, { passive: false });
   }
   function renderAll() {
-    for (const role of ["source", "target"]) {
-      const v = views[role];
+    for (const id in views) {
+      const v = views[id];
+      if (v.box.style.display === "none") continue;
       v.camera.position.set(
         orbit.dist * Math.sin(orbit.phi) * Math.sin(orbit.theta),
         orbit.dist * Math.cos(orbit.phi),
@@ -239,25 +392,15 @@ _VIEWER = r"""
       v.renderer.render(v.scene, v.camera);
     }
   }
-  function paint(role, values, lo, hi) {
-    const out = views[role].colors.array;
-    for (let i = 0; i < values.length; i++) {
-      let t = (values[i] - lo) / (hi - lo);
-      t = Math.min(1, Math.max(0, t));
-      const j = 3 * Math.round(255 * t);
-      out[3 * i] = lut[j]; out[3 * i + 1] = lut[j + 1]; out[3 * i + 2] = lut[j + 2];
-    }
-    views[role].colors.needsUpdate = true;
-  }
-  function paintRgb(role, rgb) {
-    views[role].colors.array.set(rgb);
-    views[role].colors.needsUpdate = true;
-  }
-  function drawBar(show) {
+  function drawBar(bar) {
     const c = document.getElementById("colorbar");
     const g = c.getContext("2d");
     g.clearRect(0, 0, c.width, c.height);
-    c.style.visibility = show ? "visible" : "hidden";
+    c.style.visibility = bar ? "visible" : "hidden";
+    document.getElementById("lo").textContent = bar ? bar.lo.toPrecision(3) : "";
+    document.getElementById("hi").textContent = bar ? bar.hi.toPrecision(3) : "";
+    if (!bar) return;
+    const lut = luts[bar.cmap];
     for (let x = 0; x < c.width; x++) {
       const j = 3 * Math.round((255 * x) / (c.width - 1));
       g.fillStyle = "rgb(" + lut[j] + "," + lut[j + 1] + "," + lut[j + 2] + ")";
@@ -266,6 +409,7 @@ _VIEWER = r"""
   }
   function drawSv(selected) {
     const s = data.singular_values;
+    if (!s) return;
     const c = document.getElementById("sv");
     const g = c.getContext("2d");
     const pad = 34, w = c.width - pad - 8, h = c.height - pad - 8;
@@ -281,52 +425,57 @@ _VIEWER = r"""
       g.fillStyle = v >= 1 ? "#d62728" : "#1f77b4";
       g.beginPath(); g.arc(X(i), Y(v), 3, 0, 2 * Math.PI); g.fill();
     });
-    if (selected !== null) {
+    if (selected !== null && selected !== undefined) {
       g.strokeStyle = "#000"; g.lineWidth = 1.5;
       g.beginPath(); g.arc(X(selected), Y(s[selected]), 7, 0, 2 * Math.PI); g.stroke(); g.lineWidth = 1;
     }
     g.fillStyle = "#333"; g.font = "11px sans-serif";
     g.fillText(hi.toFixed(2), 2, 14); g.fillText(lo.toFixed(2), 2, 8 + h);
-    g.fillText("i = 1 .. " + s.length + " (k = " + data.k + ")", pad, c.height - 6);
+    g.fillText("i = 1 .. " + s.length + (data.k ? " (k = " + data.k + ")" : ""), pad, c.height - 6);
   }
-  function update() {
-    const global = document.getElementById("global").checked;
-    const f = data.functions[Number(document.getElementById("which").value)];
-    if (global) {
-      paintRgb("source", decode(data.xyz.source, Uint8Array));
-      paintRgb("target", decode(data.xyz.target, Uint8Array));
-      document.getElementById("lo").textContent = "";
-      document.getElementById("hi").textContent = "";
-      document.getElementById("barlabel").textContent = "global view: target XYZ as RGB, pulled back to the source";
-      document.getElementById("label-source").textContent = "source M: " + data.source.name + " (XYZ of T(x))";
-      document.getElementById("label-target").textContent = "target N: " + data.target.name + " (XYZ)";
-      drawBar(false); drawSv(null);
-    } else {
-      paint("source", decode(f.source, Float32Array), f.lo, f.hi);
-      paint("target", decode(f.target, Float32Array), f.lo, f.hi);
-      document.getElementById("lo").textContent = f.lo.toPrecision(3);
-      document.getElementById("hi").textContent = f.hi.toPrecision(3);
-      document.getElementById("barlabel").textContent = f.target_label + " on N and " + f.source_label + " on M, one scale (" + data.cmap + ")";
-      document.getElementById("label-source").textContent = "source M: " + data.source.name + " — " + f.source_label;
-      document.getElementById("label-target").textContent = "target N: " + data.target.name + " — " + f.target_label;
-      drawBar(true); drawSv(f.position);
+  function show(i) {
+    const st = data.states[i];
+    for (const id in views) {
+      const v = views[id];
+      const visible = id in st.colors;
+      v.box.style.display = visible ? "" : "none";
+      if (!visible) continue;
+      v.colors.array.set(decode(st.colors[id], Uint8Array));
+      v.colors.needsUpdate = true;
+      const what = st.labels[id] ? " — " + st.labels[id] : "";
+      v.label.textContent = v.pane.title + ": " + v.pane.name + what;
     }
+    drawBar(st.bar);
+    document.getElementById("barlabel").textContent = st.bar_label;
+    drawSv(st.selected);
     renderAll();
   }
-  document.getElementById("title").textContent = data.title + " (k = " + data.k + (data.operator === "area" ? "" : ", " + data.operator) + ")";
+  document.getElementById("title").textContent = data.title + (data.subtitle ? " (" + data.subtitle + ")" : "");
   document.title = data.title;
+  data.panes.forEach(makeView);
+  if (data.singular_values) {
+    const box = document.createElement("div");
+    const label = document.createElement("div");
+    label.className = "label"; label.textContent = "singular values";
+    const c = document.createElement("canvas");
+    c.id = "sv"; c.width = 360; c.height = 260;
+    box.appendChild(label); box.appendChild(c); row.appendChild(box);
+  }
   const menu = document.getElementById("which");
-  data.functions.forEach((f, i) => {
+  const groups = {};
+  data.states.forEach((st, i) => {
+    if (!(st.group in groups)) {
+      groups[st.group] = document.createElement("optgroup");
+      groups[st.group].label = st.group;
+      menu.appendChild(groups[st.group]);
+    }
     const option = document.createElement("option");
     option.value = String(i);
-    option.textContent = f.label;
-    menu.appendChild(option);
+    option.textContent = st.label;
+    groups[st.group].appendChild(option);
   });
-  menu.value = String(data.selected);
-  makeView("source");
-  makeView("target");
-  menu.addEventListener("change", update);
-  document.getElementById("global").addEventListener("change", update);
-  update();
+  menu.value = String(data.start);
+  menu.addEventListener("change", () => show(Number(menu.value)));
+  show(data.start);
 })();
 """

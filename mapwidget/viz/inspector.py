@@ -25,8 +25,8 @@ import numpy as np
 from ..analysis import OPERATORS
 from ..io import load_map, load_shape
 from .colors import DEFAULT_CMAP, POINT_PALETTE, REGION_PALETTE
-from .display import Paint
-from .html import save_html
+from .display import Paint, error_paint, global_paint, regions_paint, score_paint
+from .html import DEFAULT_FUNCTIONS, Pane, document, indicator_states, paint_state, write_page
 from .model import MapModel
 from .plot import SingularValuePlot
 from .scene import ShapeView
@@ -423,13 +423,50 @@ class MapInspector(MapModel, Inspector, w.VBox):
         fig.savefig(path, dpi=kwargs.get("dpi", 110), bbox_inches="tight")
         return fig
 
-    def save_html(self, path, **kwargs):
-        """One self-contained, offline HTML file of the indicator view (see :func:`mapwidget.viz.html.save_html`),
-        starting at the indicator shown now, in the current colour map."""
-        kwargs.setdefault("index", self.selected_index)
-        kwargs.setdefault("cmap", self.cmap)
-        kwargs.setdefault("up", self.up)
-        save_html(self.analysis, path, **kwargs)
+    def page(self, n_functions: int = DEFAULT_FUNCTIONS) -> str:
+        """One self-contained, offline HTML page of the inspector's views, starting at the one shown now.
+
+        The page's menu holds ``n_functions`` indicators from each end (and the
+        one shown now), the global view, the diagnosis' regions and score, and
+        the true error when there is a ground truth; colours, colour map and
+        range are the inspector's. It is what the ``"html"`` renderer shows.
+        """
+        a = self.analysis
+        r = min(int(n_functions), a.k)
+        positions = list(dict.fromkeys([*range(r), *range(a.k - 1, a.k - 1 - r, -1)]))
+        if self.selected_index not in positions:
+            positions.append(self.selected_index)
+        sides = {"source": "source", "target": "target"}
+        states = indicator_states(a, positions, cmap=self.cmap, color_range=self.color_range)
+        start = positions.index(self.selected_index)
+        views = {}
+        if a.map is not None:
+            views["global"] = paint_state(global_paint(a), sides, "global view (XYZ colour transfer)", "views")
+        for view in self.views[1:]:
+            if view == "error":
+                assert self._truth_error is not None  # the "error" view exists only with a truth
+                paint = error_paint(self._truth_error, self.target.n_vertices, self._truth_known)
+            else:
+                paint = regions_paint(self.diagnosed()) if view == "regions" else score_paint(self.diagnosed())
+            views[view] = paint_state(paint, sides, view, "views")
+        shown = "global" if self.view == "indicators" and self.global_view else self.view
+        if shown in views:
+            start = len(states) + list(views).index(shown)
+        states += list(views.values())
+        return document(
+            f"{self.source.name or 'source'} -> {self.target.name or 'target'}",
+            [Pane("source", "source M", self.source), Pane("target", "target N", self.target)],
+            states,
+            start=start,
+            singular_values=a.singular_values,
+            k=a.k,
+            subtitle=f"k = {a.k}" + ("" if a.operator == "area" else f", {a.operator}"),
+            up=self.up,
+        )
+
+    def save_html(self, path, n_functions: int = DEFAULT_FUNCTIONS):
+        """Write :meth:`page` to one self-contained, offline HTML file (its folder must exist)."""
+        write_page(self.page(n_functions), path)
 
     def _snapshot_figure(self, **kwargs):
         kwargs.pop("dpi", None)

@@ -20,7 +20,9 @@ from contextlib import contextmanager
 import ipywidgets as w
 
 from .deps import require
+from .html import iframe
 from .plot import colorbar_png
+from .rendering import renderers
 
 __all__ = ["Inspector", "ColorBar", "CMAPS", "plot_layout"]
 
@@ -153,13 +155,26 @@ class Inspector:
 
     # -- the picture ----------------------------------------------------------------------
     def _repr_mimebundle_(self, **kwargs):
-        # The widget view for a live kernel, and beside it a PNG of the current
-        # state, which is what a notebook shows without a kernel (GitHub,
-        # nbviewer, a reload before re-running). Made here, at display time only.
-        bundle = dict(super()._repr_mimebundle_(**kwargs) or {})
+        # What the renderer (mapwidget.viz.rendering) asks for. "widget": the widget
+        # view for a live kernel, and beside it a PNG of the current state, which is
+        # what a notebook shows without a kernel (GitHub, nbviewer, a reload before
+        # re-running). "html": the inspector's page inline, no widget view (hosts
+        # that cannot load pythreejs would show an error box for it). Made here, at
+        # display time only.
+        renderer = renderers.default
+        bundle = dict(super()._repr_mimebundle_(**kwargs) or {}) if renderer == "widget" else {}
+        if renderer == "html":
+            bundle["text/html"] = iframe(self.page(), height=self.page_height)
         bundle["text/plain"] = repr(self)
         bundle["image/png"] = self.snapshot_png()
         return bundle
+
+    #: Height of the inline page of the "html" renderer, in pixels.
+    page_height = 720
+
+    def page(self) -> str:
+        """The inspector as one self-contained HTML page (each inspector builds its own)."""
+        raise NotImplementedError
 
     def _snapshot_figure(self):
         """The current view as a matplotlib figure (each inspector draws its own)."""

@@ -1,0 +1,93 @@
+"""How an inspector shows itself in a notebook: the live widget, an inline page, or a picture.
+
+In the style of ``plotly.io.renderers`` and altair's ``alt.renderers``:
+
+>>> import mapwidget as mw
+>>> mw.renderers.default = "html"   # doctest: +SKIP
+
+=========== ======================================================================
+renderer    what a displayed inspector puts in its output
+=========== ======================================================================
+``widget``  the pythreejs ipywidget (JupyterLab, Notebook 7), and a PNG of its view
+            beside it for hosts without a kernel (GitHub, nbviewer)
+``html``    one self-contained page in an ``<iframe srcdoc>`` (``text/html``): both
+            shapes in WebGL, a menu over the inspector's views, linked orbit
+            cameras, nothing fetched; and the PNG beside it. For hosts that cannot
+            load pythreejs' front end (VS Code, Colab)
+``png``     the picture only (``image/png``)
+=========== ======================================================================
+
+Which one: what was set (``mw.renderers.default = ...``) wins; else the
+environment variable ``MAPWIDGET_RENDERER``; else it is detected:
+``"html"`` in VS Code (the kernel's environment has ``VSCODE_PID``, which VS Code
+sets for the kernels it starts) and in Colab (``google.colab`` is imported),
+``"widget"`` everywhere else. A name that is not a renderer is refused in one
+line that lists the allowed names.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+__all__ = ["RENDERERS", "Renderers", "renderers", "detected"]
+
+#: The renderers and what each shows.
+RENDERERS = {
+    "widget": "the live pythreejs widget, with a PNG of its view beside it",
+    "html": "one self-contained page in an iframe (WebGL, a menu over the views), with the PNG beside it",
+    "png": "the picture only",
+}
+ENVIRONMENT = "MAPWIDGET_RENDERER"
+
+
+def _checked(name: object, where: str) -> str:
+    if name not in RENDERERS:
+        raise ValueError(f"{where} must be one of {', '.join(map(repr, RENDERERS))}; got {name!r}")
+    return str(name)
+
+
+def detected() -> str:
+    """The renderer of this host: ``"html"`` in VS Code and Colab, ``"widget"`` elsewhere."""
+    if "VSCODE_PID" in os.environ or "google.colab" in sys.modules:
+        return "html"
+    return "widget"
+
+
+class Renderers:
+    """The renderer inspectors display with: :attr:`default` (see :mod:`mapwidget.viz.rendering`)."""
+
+    def __init__(self) -> None:
+        self._chosen: str | None = None
+
+    @property
+    def default(self) -> str:
+        """The renderer in use: the one set here, else ``$MAPWIDGET_RENDERER``, else :func:`detected`."""
+        if self._chosen is not None:
+            return self._chosen
+        value = os.environ.get(ENVIRONMENT, "").strip()
+        if value:
+            return _checked(value, f"the environment variable {ENVIRONMENT}")
+        return detected()
+
+    @default.setter
+    def default(self, name: str | None) -> None:
+        # None goes back to the environment and the detection
+        self._chosen = None if name is None else _checked(name, "mapwidget.renderers.default")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(RENDERERS)
+
+    def __repr__(self) -> str:
+        why = "set" if self._chosen else (f"${ENVIRONMENT}" if os.environ.get(ENVIRONMENT, "").strip() else "detected")
+        try:
+            default = self.default
+        except ValueError as exc:
+            return f"Renderers: {exc}"
+        rows = [f"  {'*' if n == default else ' '} {n:7s} {text}" for n, text in RENDERERS.items()]
+        return f"Renderers (default {default!r}, {why}):\n" + "\n".join(rows)
+
+
+#: The renderers of this session: ``mapwidget.renderers.default = "html"``.
+renderers = Renderers()

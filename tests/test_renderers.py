@@ -1,0 +1,158 @@
+"""Renderers (issue #21): the widget, the inline page, or the picture, chosen or detected per host."""
+
+import html
+import json
+import os
+import re
+import sys
+import types
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pythreejs")
+
+import mapwidget as mw
+from mapwidget import datasets
+from mapwidget.viz import rendering as module
+
+WIDGET = "application/vnd.jupyter.widget-view+json"
+NAME = "<img src=x onerror=alert(1)>"
+
+
+@pytest.fixture
+def host(monkeypatch):
+    """A host with no renderer chosen, no MAPWIDGET_RENDERER, not VS Code, not Colab."""
+    monkeypatch.setattr(mw.renderers, "_chosen", None)
+    for name in ("MAPWIDGET_RENDERER", "VSCODE_PID"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.delitem(sys.modules, "google.colab", raising=False)
+    return monkeypatch
+
+
+@pytest.fixture(scope="module")
+def demo():
+    d = datasets.demo_pair(subdivisions=3)
+    source = mw.Shape(d.source.vertices, d.source.faces, name=NAME)
+    return d, mw.MapInspector(source, d.target, d.map, k=10, k_max=20)
+
+
+def _page(bundle):
+    """The page inside an html bundle's iframe, and its data."""
+    match = re.fullmatch(
+        r'<iframe srcdoc="(.*)" sandbox="allow-scripts" style="[^"]*"></iframe>', bundle["text/html"], re.S
+    )
+    assert match, bundle["text/html"][:200]
+    text = html.unescape(match.group(1))
+    data = json.loads(text.split('<script type="application/json" id="data">')[1].split("</script>")[0])
+    return text, data
+
+
+def test_the_default_is_detected_and_a_choice_wins(host):
+    assert mw.renderers.default == "widget"
+    host.setenv("VSCODE_PID", "4242")  # VS Code sets it for the kernels it starts
+    assert mw.renderers.default == "html"
+    host.delenv("VSCODE_PID")
+    host.setitem(sys.modules, "google.colab", types.ModuleType("google.colab"))  # what Colab imports
+    assert mw.renderers.default == "html"
+    host.setenv("MAPWIDGET_RENDERER", "png")
+    assert mw.renderers.default == "png"  # the environment wins over the detection
+    mw.renderers.default = "widget"
+    assert mw.renderers.default == "widget"  # and the choice over both
+    mw.renderers.default = None
+    assert mw.renderers.default == "png"
+
+
+def test_an_unknown_renderer_is_refused_in_one_line(host):
+    with pytest.raises(
+        ValueError, match=r"^mapwidget.renderers.default must be one of 'widget', 'html', 'png'; got 'wigdet'$"
+    ):
+        mw.renderers.default = "wigdet"
+    assert mw.renderers.default == "widget"  # nothing changed
+    host.setenv("MAPWIDGET_RENDERER", "browser")
+    with pytest.raises(
+        ValueError,
+        match=r"^the environment variable MAPWIDGET_RENDERER must be one of 'widget', 'html', 'png'; got 'browser'$",
+    ):
+        _ = mw.renderers.default
+
+
+def test_a_kernel_started_by_vs_code_detects_html(host):
+    from jupyter_client.manager import start_new_kernel
+
+    km, kc = start_new_kernel(env={**os.environ, "VSCODE_PID": "4242", "MAPWIDGET_PROGRESS": "off"})
+    try:
+        out = []
+        kc.execute_interactive(
+            "import mapwidget as mw; print(mw.renderers.default)",
+            output_hook=lambda m: out.append(m["content"].get("text", "")) if m["msg_type"] == "stream" else None,
+            timeout=120,
+        )
+        assert "".join(out).strip() == "html"
+    finally:
+        kc.stop_channels()
+        km.shutdown_kernel(now=True)
+
+
+def test_png_gives_only_the_picture(host, demo):
+    _, ins = demo
+    mw.renderers.default = "png"
+    bundle = ins._repr_mimebundle_()
+    assert set(bundle) == {"image/png", "text/plain"} and bundle["image/png"][:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_widget_gives_the_widget_and_the_picture(host, demo):
+    _, ins = demo
+    bundle = ins._repr_mimebundle_()
+    assert WIDGET in bundle and "image/png" in bundle and "text/html" not in bundle
+
+
+def test_html_gives_the_inspectors_page_in_its_state(host, demo):
+    d, ins = demo
+    mw.renderers.default = "html"
+    ins.view, ins.end, ins.index = "indicators", "stretch", 3
+    bundle = ins._repr_mimebundle_()
+    assert WIDGET not in bundle and "image/png" in bundle and bundle["text/plain"] == repr(ins)
+    text, data = _page(bundle)
+    assert "http://" not in text.split("<script>")[0] and "THREE" in text
+    labels = [s["label"] for s in data["states"]]
+    assert data["states"][data["start"]]["selected"] == ins.selected_index == 2  # indicator 3 as set from Python
+    assert "global view (XYZ colour transfer)" in labels and "regions" in labels and "score" in labels
+    assert [p["id"] for p in data["panes"]] == ["source", "target"] and data["panes"][0]["name"] == NAME
+    np.testing.assert_allclose(data["singular_values"], ins.analysis.singular_values)
+    # the page shows what the inspector paints: the colours of the current state are its colours
+    shown = np.frombuffer(__import__("base64").b64decode(data["states"][data["start"]]["colors"]["source"]), np.uint8)
+    np.testing.assert_array_equal(shown.reshape(-1, 3), ins.source_view.colors.array)
+    ins.view = "score"  # displayed again: the new state
+    _, data = _page(ins._repr_mimebundle_())
+    assert data["states"][data["start"]]["label"] == "score"
+    ins.view = "indicators"
+    # a name with markup is text: escaped in the srcdoc attribute, and data in the page
+    assert "<img src=x" not in bundle["text/html"] and "<img src=x" not in text.split("<script")[0]
+
+
+def test_compare_and_collection_inspectors_render_as_pages(host, demo):
+    d, _ = demo
+    mw.renderers.default = "html"
+    comp = mw.CompareInspector(d.source, d.target, {"demo": d.map, "identity": np.arange(d.source.n_vertices)}, k=10)
+    _, data = _page(comp._repr_mimebundle_())
+    assert [p["id"] for p in data["panes"]] == ["source-0", "target-0", "source-1", "target-1"]
+    assert {"score", "regions"} <= {s["label"] for s in data["states"]}
+    assert all(set(s["colors"]) == {"source-0", "target-0", "source-1", "target-1"} for s in data["states"])
+    coll = mw.CollectionInspector([d.source, d.target], d.target, [d.map, np.arange(d.target.n_vertices)], k=10)
+    coll.function = 2
+    _, data = _page(coll._repr_mimebundle_())
+    start = data["states"][data["start"]]
+    assert start["selected"] == 1 and "target" in start["colors"] and len(start["colors"]) == 2
+
+
+def test_what_inline_pages_weigh(host, demo):
+    """Five inspectors shown as pages: each carries three.js (0.67 MB) and its data once."""
+    d, ins = demo
+    mw.renderers.default = "html"
+    sizes = [len(ins._repr_mimebundle_()["text/html"].encode()) for _ in range(5)]
+    three = (Path(module.__file__).parent / "vendor" / "three.min.js").stat().st_size
+    # the page is three.js plus the shapes and their colours: no more than three times the library
+    assert all(s == sizes[0] for s in sizes) and three < sizes[0] < 3 * three, (sizes, three)
+    print(f"\none inline page of the demo inspector: {sizes[0] / 1e6:.2f} MB; five: {sum(sizes) / 1e6:.2f} MB")
