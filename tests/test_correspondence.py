@@ -192,12 +192,8 @@ def test_a_matrix_analysis_with_shapes_shows_its_indicators(demo, matrix_only):
 
 
 # -- one set of display rules -------------------------------------------------------------
-def _decode(b64):
-    return np.frombuffer(base64.b64decode(b64), dtype="<f4")
-
-
 def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypatch):
-    """Static figure, MapInspector, CompareInspector, HTML page, PLY and polyscope show one function per end."""
+    """Static figure, MapInspector, CompareInspector, PLY and polyscope show one function per end, the HTML page its colours."""
     import matplotlib.pyplot as plt
     import trimesh
 
@@ -215,8 +211,10 @@ def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypa
     ins = mw.MapInspector(a)
     comp = mw.CompareInspector(demo.source, demo.target, {"demo": demo.map, "again": demo.map}, k=20)
     page = mw.viz.html.page(a, n_functions=2)
-    functions = {
-        f["position"]: f for f in json.loads(re.search(r'id="data">(.*?)</script>', page).group(1))["functions"]
+    states = {
+        st["selected"]: st
+        for st in json.loads(re.search(r'id="data">(.*?)</script>', page).group(1))["states"]
+        if st["group"] == "indicators"
     }
     registered = {}
 
@@ -240,7 +238,10 @@ def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypa
         figure = tuple(drawn)
         ins.end, ins.index = end, 1
         comp.end, comp.index = end, 1
-        html = (_decode(functions[j]["source"]), _decode(functions[j]["target"]))
+        # the page carries colours (RGB bytes): the same values through the same colour map and range
+        for role, rgb in zip(("source", "target"), rule.colors()):
+            page_rgb = np.frombuffer(base64.b64decode(states[j]["colors"][role]), dtype=np.uint8).reshape(-1, 3)
+            np.testing.assert_array_equal(page_rgb, np.rint(np.clip(rgb, 0, 1) * 255), err_msg=f"HTML page, {end}")
         ply = []
         for role in ("source", "target"):
             mw.save_ply(tmp_path / f"{role}.ply", a, index=j, role=role)
@@ -254,7 +255,6 @@ def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypa
             "static figure": figure,
             "MapInspector": ins.current_values(),
             "CompareInspector": comp.current_values()[0],
-            "HTML page": html,
             "PLY": tuple(ply),
             "polyscope": poly,
         }
