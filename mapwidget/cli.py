@@ -136,25 +136,34 @@ def _check_save_path(path):
     _check_folder("--save", path)
 
 
-def _figure(analysis, path, index):
+def _checked_up(args):
+    """``--up`` checked before any work (one line naming the allowed values)."""
+    if getattr(args, "up", None) is not None:
+        from .viz.camera import checked_up  # the widget layer is imported only when a picture is asked for
+
+        args.up = checked_up(args.up)
+
+
+def _figure(analysis, path, index, up=None):
     import matplotlib
 
     matplotlib.use("Agg")
     from .viz.static import plot_analysis
 
-    plot_analysis(analysis, index=index, path=path)
+    plot_analysis(analysis, index=index, path=path, up=up)
     print(f"figure written to {path}")
 
 
 def _finish(analysis, args, index):
     if args.output:
-        _figure(analysis, args.output, index)
+        _figure(analysis, args.output, index, args.up)
     if args.save:
         analysis.save(args.save)
         print(f"analysis saved to {args.save}")
 
 
 def _demo(args):
+    _checked_up(args)
     _check_figure_path(args.output)
     _check_save_path(args.save)
     d = datasets.demo_pair()
@@ -176,6 +185,7 @@ def _demo(args):
 
 
 def _analyze(args):
+    _checked_up(args)
     _check_figure_path(args.output)
     _check_save_path(args.save)
     checked_positions(args.index, args.k)  # refused before any work, in the words of every other view
@@ -213,6 +223,7 @@ _VERDICT_LINE = {
 
 
 def _diagnose(args):
+    _checked_up(args)
     if args.output:
         _check_report_path(args.output)
     source = load_shape(args.source)
@@ -262,7 +273,7 @@ def _diagnose(args):
 
         # the error curve above holds the true errors: the figure does not recompute them
         kwargs = {} if truth is None else {"t_true": truth[0], "mask": truth[1], "curve": curve}
-        fig = plot_diagnosis(d, **kwargs)
+        fig = plot_diagnosis(d, up=args.up, **kwargs)
         if args.output.lower().endswith(".png"):
             fig.savefig(args.output, dpi=110, bbox_inches="tight")
         else:
@@ -360,6 +371,11 @@ def build_parser():
     common.add_argument("--save", help="save the analysis to a .npz file")
     common.add_argument("--no-cache", action="store_true", help="do not read or write the basis cache")
     common.add_argument("--quiet", action="store_true", help="no progress bars")
+    common.add_argument(
+        "--up",
+        help="the source's up axis in pictures: +x, -x, +y, -y, +z or -z (default detected; the target is turned "
+        "into the source's frame by the map)",
+    )
     d = sub.add_parser(
         "demo",
         parents=[common],
@@ -418,6 +434,11 @@ def build_parser():
     g.add_argument("--output", "-o", help="write the report: .png (figure) or .html (figure and tables, one file)")
     g.add_argument("--no-cache", action="store_true", help="do not read or write the cache")
     g.add_argument("--quiet", action="store_true", help="no progress bars")
+    g.add_argument(
+        "--up",
+        help="the source's up axis in pictures: +x, -x, +y, -y, +z or -z (default detected; the target is turned "
+        "into the source's frame by the map)",
+    )
     g.set_defaults(func=_diagnose)
     e = sub.add_parser(
         "evaluate",

@@ -263,7 +263,15 @@ def _evaluate_row(row, k):
         message = where + str(exc).splitlines()[0]
         return {**label, "status": "failed", "error": message, **dict.fromkeys(ROW_FIELDS)}, None
     drawn = None if curve is None else (curve.thresholds, curve.fraction)
-    thumb = {"vertices": d.source.vertices, "faces": d.source.faces, "score": d.score, "curve": drawn}
+    # the target and the map travel too: the thumbnail stands the source up with their evidence
+    thumb = {
+        "vertices": d.source.vertices,
+        "faces": d.source.faces,
+        "score": d.score,
+        "curve": drawn,
+        "target": d.target,
+        "map": d.map,
+    }
     return {**label, "status": "ok", "error": "", **fields}, thumb
 
 

@@ -21,7 +21,13 @@ except ImportError:  # scipy < 1.11
 
 __all__ = [
     "UP_AXES",
+    "frame",
+    "pair_views",
+    "PairViews",
+    "rigid_fit",
+    "FIT_LIMIT",
     "VIEW",
+    "visible",
     "FOV",
     "up_axis",
     "checked_up",
@@ -95,6 +101,24 @@ def _contact(vertices, faces):
     return out
 
 
+def _contact_along(vertices, direction) -> float:
+    """Ground contact if ``direction`` were up: the area of the convex hull of the
+    lowest :data:`CONTACT_SLAB` of vertices, projected on the floor, for the shape
+    scaled to unit RMS radius (comparable between directions of one shape)."""
+    v = _normalised(np.asarray(vertices, dtype=np.float64))
+    u = np.asarray(direction, dtype=np.float64)
+    u = u / np.linalg.norm(u)
+    h = v @ u
+    low = v[h <= h.min() + CONTACT_SLAB * (h.max() - h.min())]
+    a = np.cross(u, [1.0, 0.0, 0.0] if abs(u[0]) < 0.9 else [0.0, 1.0, 0.0])
+    a /= np.linalg.norm(a)
+    floor = np.column_stack([low @ a, low @ np.cross(u, a)])
+    try:
+        return float(ConvexHull(floor).volume) if len(floor) >= 3 else 0.0
+    except QhullError:  # a collinear contact
+        return 0.0
+
+
 def up_axis(*shapes) -> str:
     """The up axis of one or more shapes drawn together, one of :data:`UP_AXES`.
 
@@ -117,25 +141,302 @@ def up_axis(*shapes) -> str:
     """
     if not shapes:
         raise ValueError("up_axis needs at least one shape")
-    evidence = [_contact(s.vertices, s.faces) for s in shapes]
+    evidence: dict = {}
+    for shape in shapes:
+        for key, (hull, height) in _contact(shape.vertices, shape.faces).items():
+            got = evidence.get(key, (0.0, 0.0))
+            evidence[key] = (got[0] + hull, got[1] + height)
+    return _decide(evidence)
 
-    def total(key, i):
-        return sum(e[key][i] for e in evidence)
 
-    axis = max("yz", key=lambda a: max(total("+" + a, 0), total("-" + a, 0)))
-    plus, minus = total("+" + axis, 0), total("-" + axis, 0)
+def _decide(evidence) -> str:
+    """The up axis from contact evidence {axis: (contact, height)} (see :func:`up_axis`)."""
+    axis = max("yz", key=lambda a: max(evidence["+" + a][0], evidence["-" + a][0]))
+    plus, minus = evidence["+" + axis][0], evidence["-" + axis][0]
     if max(plus, minus) > SIGN_MARGIN * min(plus, minus):
         return ("+" if plus >= minus else "-") + axis
-    return ("+" if total("+" + axis, 1) > 0 else "-") + axis
+    return ("+" if evidence["+" + axis][1] > 0 else "-") + axis
+
+
+def frame(up="+y") -> np.ndarray:
+    """The 3×3 rotation from a shape's coordinates to view coordinates (+y up on screen).
+
+    ``up`` is an axis of :data:`UP_AXES` (the rotation that takes it to +y) or
+    already such a rotation (a 3×3 array, as :func:`pair_views` gives).
+    """
+    if isinstance(up, np.ndarray) or (isinstance(up, (list, tuple)) and len(up) == 3 and not isinstance(up, str)):
+        R = np.asarray(up, dtype=np.float64)
+        if R.shape != (3, 3) or not np.allclose(R @ R.T, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0:
+            raise ValueError(f"a view frame must be a 3x3 rotation (orthonormal, determinant 1), got {np.shape(up)}")
+        return R
+    return _TO_Y[checked_up(up)]
 
 
 def upright(vertices, up="+y"):
-    """Vertices rotated so that the ``up`` axis points along +y (float64)."""
-    return np.asarray(vertices, dtype=np.float64) @ _TO_Y[checked_up(up)].T
+    """Vertices in view coordinates: rotated so that the ``up`` axis points along +y (float64).
+
+    ``up`` is an axis name or a view frame (see :func:`frame`).
+    """
+    return np.asarray(vertices, dtype=np.float64) @ frame(up).T
+
+
+#: Fraction of a map's point pairs the rigid fit of :func:`pair_views` keeps (the best ones).
+FIT_KEEP = 0.5
+#: Rounds of the trimmed fit.
+FIT_ROUNDS = 3
+#: Largest RMS distance of the kept pairs after the fit, for shapes scaled to unit RMS radius,
+#: at which the second shape is still turned by the map (see :func:`pair_views`). A map
+#: of random indices between two of the project's meshes fits no better than 0.6.
+FIT_LIMIT = 0.5
+#: The second shape keeps its own up axis when the fit puts that axis within this
+#: cosine of the anchor's up (78°): files are written upright, and what the fit adds
+#: beyond that is the pose (a sitting cat's body is tilted against a standing one's).
+AGREE = 0.2
+#: How much ground the second shape's own up axis must stand it on, against the
+#: fit's up, to keep it when the fit does not lay it on the anchor's up (1.5 lost
+#: two TOSCA maps in their own files and won 1 of 111 randomly turned targets).
+CONTACT_GAIN = 1.0
+#: An axis of the second shape counts as evidence for the anchor's axis the fit
+#: lays it on when the two are within this cosine (26°): a larger tilt is pose, not a file
+#: axis (a sitting cat leans 64° against a standing one).
+MATCH = 0.9
+#: Point pairs the fit uses at most (every m-th source vertex).
+FIT_SAMPLES = 4000
+
+
+def _normalised(points):
+    centred = points - points.mean(axis=0)
+    return centred / max(float(np.sqrt((centred**2).sum(axis=1).mean())), 1e-300)
+
+
+def rigid_fit(points, partners, *, keep=FIT_KEEP, rounds=FIT_ROUNDS):
+    """The rotation R that best takes ``partners`` onto ``points``: ``points ≈ partners @ R.T``.
+
+    Both sets are centred and scaled to unit RMS radius first (shapes of
+    different size and position compare), only rotations are fitted (no
+    reflection: a mirrored map is not made to look right), and each of
+    ``rounds`` rounds keeps the ``keep`` fraction of pairs that fit best, so a
+    wrong part of a map does not turn the whole shape.
+
+    Parameters
+    ----------
+    points, partners : (n, 3) array
+        Corresponding points (row i of one with row i of the other).
+
+    Returns
+    -------
+    R : (3, 3) ndarray
+    rms : float
+        RMS distance of the kept pairs after the fit, in units of the RMS radius.
+    """
+    X, Y = _normalised(np.asarray(points, dtype=np.float64)), _normalised(np.asarray(partners, dtype=np.float64))
+    kept = np.ones(X.shape[0], dtype=bool)
+    R = np.eye(3)
+    for _ in range(rounds):
+        # centred and scaled on the kept pairs: the wrong ones move no centre, no size either
+        cx, cy = X[kept].mean(axis=0), Y[kept].mean(axis=0)
+        size = np.sqrt(((X[kept] - cx) ** 2).sum() / max(((Y[kept] - cy) ** 2).sum(), 1e-300))
+        U, _, Vt = np.linalg.svd((Y[kept] - cy).T @ (X[kept] - cx))
+        D = np.diag([1.0, 1.0, np.sign(np.linalg.det(Vt.T @ U.T)) or 1.0])
+        R = Vt.T @ D @ U.T
+        gap = np.linalg.norm(X - cx - size * (Y - cy) @ R.T, axis=1)
+        kept = gap <= np.quantile(gap, keep)
+    return R, float(np.sqrt((gap[kept] ** 2).mean()))
+
+
+def _turn(a, b):
+    """The smallest rotation taking unit vector ``a`` to unit vector ``b``."""
+    v, c = np.cross(a, b), float(np.dot(a, b))
+    if c < -1 + 1e-12:  # opposite: half a turn about any axis normal to a
+        n = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+        n /= np.linalg.norm(n)
+        return 2 * np.outer(n, n) - np.eye(3)
+    K = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+    return np.eye(3) + K + K @ K / (1 + c)
+
+
+class PairViews(tuple):
+    """``(R_source, R_target)``: two 3×3 rotations from each shape's coordinates to view coordinates.
+
+    Attributes
+    ----------
+    turned : bool
+        True when the second shape was turned by the map (the fit); False when
+        the map was too inconsistent to fit and it is shown in its own frame.
+    own_up : bool
+        True when the second shape stands on its own up axis (the fit agreed
+        with it); False when the fit overruled it.
+    fit_error : float
+        The fit's RMS distance of the kept pairs (unit RMS radius); see :func:`rigid_fit`.
+    note : str
+        What a picture should say about the frames ("" when the map and the
+        shapes' own up axes agree).
+    up : str
+        The anchor's up axis (:data:`UP_AXES`): pass it as ``up=`` to frame
+        further shapes beside the same anchor (other maps of one source).
+    """
+
+    turned: bool
+    own_up: bool
+    fit_error: float
+    note: str
+    up: str
+
+    def __new__(cls, source_frame, target_frame, *, up="+y", turned=True, own_up=True, fit_error=0.0, note=""):
+        views = super().__new__(cls, (source_frame, target_frame))
+        views.turned, views.own_up = bool(turned), bool(own_up)
+        views.fit_error, views.note, views.up = float(fit_error), note, up
+        return views
+
+
+def _axis_vector(up):
+    return frame(up)[1]  # row 1 of a frame: the shape's direction shown as screen up
+
+
+def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
+    """View frames of two shapes a map joins: the anchor upright, the other turned to match it.
+
+    The rule, in order:
+
+    1. The anchor stands on its own up axis (:func:`up_axis` of that shape
+       alone, never pooled with the other), or on ``up`` when given.
+    2. A rigid fit of the map's own point pairs (:func:`rigid_fit`: rotation
+       only, normalised coordinates, the best half of the pairs, 3 rounds)
+       says how the other shape lies against the anchor.
+    3. If the fit puts the other shape's own up axis within 78° of the
+       anchor's up (cosine ≥ :data:`AGREE`), it stands on that axis: files are
+       written upright, and the remaining tilt is pose. Otherwise its own axis
+       was misread (or the file is turned) and the fit decides its up; the
+       note says so.
+    4. The fit turns it about its up axis to face the way the anchor faces.
+    5. A map too inconsistent to fit (kept pairs farther apart than
+       :data:`FIT_LIMIT` after the fit) leaves the other shape in its own
+       frame, and the note says so.
+
+    Parameters
+    ----------
+    source, target : Shape
+    t : (n_source,) int array
+        The map source → target.
+    up : str, optional
+        The anchor's up axis (:data:`UP_AXES`); default detected from it alone.
+    anchor : {"source", "target"}
+        Which shape stands by its own up axis (a collection's target is the
+        reference its sources turn to).
+
+    Returns
+    -------
+    PairViews
+        ``(R_source, R_target)``: rotations from world to view coordinates
+        (view +y is up on screen, +x to the right, +z towards the viewer).
+    """
+    if anchor not in ("source", "target"):
+        raise ValueError(f"anchor must be 'source' or 'target', got {anchor!r}")
+    t = np.asarray(t)
+    if t.shape != (source.n_vertices,):
+        raise ValueError(
+            f"map has {t.size} entries but the source shape has {source.n_vertices} vertices; "
+            "pair_views needs the map source -> target"
+        )
+    t = t.astype(np.int64)
+    step = max(1, source.n_vertices // FIT_SAMPLES)
+    rows = np.arange(0, source.n_vertices, step)
+    points, partners = source.vertices[rows], target.vertices[t[rows]]
+    first, second = (source, target) if anchor == "source" else (target, source)
+    # R takes the second shape's coordinates to the anchor's
+    R, rms = rigid_fit(points, partners) if anchor == "source" else rigid_fit(partners, points)
+    if rms > FIT_LIMIT:
+        other = frame(up_axis(second))
+        first_up = up_axis(first) if up is None else checked_up(up)
+        anchored = frame(first_up)
+        views = (anchored, other) if anchor == "source" else (other, anchored)
+        note = f"map too inconsistent to align: {'target' if anchor == 'source' else 'source'} shown in its own frame"
+        return PairViews(*views, up=first_up, turned=False, own_up=True, fit_error=rms, note=note)
+    # Both shapes' ground-contact evidence, each axis of the second counted for the
+    # anchor's axis the fit lays it on (evidence pooled in one frame, not file axes
+    # pooled blindly: a y-up file beside a z-up one adds its +y to the other's +z).
+    evidence = _contact(first.vertices, first.faces)
+    matched = {}
+    for key, (hull, height) in _contact(second.vertices, second.faces).items():
+        laid = R @ _axis_vector(key)
+        near = max(evidence, key=lambda k: float(_axis_vector(k) @ laid))
+        if float(_axis_vector(near) @ laid) >= MATCH:
+            evidence[near] = (evidence[near][0] + hull, evidence[near][1] + height)
+            matched[near] = key
+    first_up = _decide(evidence) if up is None else checked_up(up)
+    anchored = frame(first_up)
+    up_anchor = _axis_vector(anchored)  # the anchor's up, in its coordinates
+    if first_up in matched:  # the second shape's file axis the fit lays on the anchor's up
+        own = matched[first_up]
+    else:
+        own = _decide(_contact(second.vertices, second.faces))
+    fitted_up = R.T @ up_anchor  # where the fit puts that up in the second shape's coordinates
+    own_vector = _axis_vector(own)
+    fitted_up /= np.linalg.norm(fitted_up)
+    # Not laid on the anchor's up by the fit: either pose tilts it (then its own axis
+    # is the better up, and its feet touch more ground that way) or its file is turned
+    # or misread (then the fit's up stands it on more ground).
+    own_up = first_up in matched or (
+        float(own_vector @ fitted_up) >= AGREE
+        and _contact_along(second.vertices, own_vector) >= CONTACT_GAIN * _contact_along(second.vertices, fitted_up)
+    )
+    chosen = own_vector if own_up else fitted_up
+    R = _turn(R @ chosen, up_anchor) @ R  # stands the chosen axis up, keeps the fit's heading
+    other = anchored @ R
+    views = (anchored, other) if anchor == "source" else (other, anchored)
+    name = "target" if anchor == "source" else "source"
+    note = "" if own_up else f"{name} turned by the map: its own up axis ({own}) disagrees"
+    return PairViews(*views, up=first_up, turned=True, own_up=own_up, fit_error=rms, note=note)
+
+
+#: Cells across the depth buffer of :func:`visible`.
+VISIBLE_GRID = 160
+#: Depth a point may lie behind the nearest surface of its cell and still be seen,
+#: as a fraction of the shape's extent (the point itself is on the surface).
+VISIBLE_TOLERANCE = 0.02
+
+
+def visible(points, vertices, faces, view) -> np.ndarray:
+    """Which ``points`` on a surface a viewer in direction ``view`` sees: an (n,) bool array.
+
+    A depth buffer of the surface (its vertices and face centroids, on a grid of
+    :data:`VISIBLE_GRID` cells across) keeps the nearest depth per cell; a point
+    is seen when it lies within :data:`VISIBLE_TOLERANCE` of the extent of that
+    depth. Overlays drawn only where this is true do not show through the mesh.
+
+    Parameters
+    ----------
+    points : (n, 3) array
+    vertices : (n_vertices, 3) array
+    faces : (n_faces, 3) int array
+    view : (3,) array
+        From the shape towards the viewer, in the same coordinates.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    samples = np.vstack([v, v[np.asarray(faces)].mean(axis=1)])
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    d = np.asarray(view, dtype=np.float64)
+    d = d / np.linalg.norm(d)
+    a = np.cross(d, [0.0, 0.0, 1.0] if abs(d[2]) < 0.9 else [1.0, 0.0, 0.0])
+    a /= np.linalg.norm(a)
+    b = np.cross(d, a)
+    plane = np.column_stack([samples @ a, samples @ b])
+    lo, size = plane.min(0), max(float(np.ptp(plane, axis=0).max()), 1e-300)
+
+    def cells(xy):
+        return np.clip(((xy - lo) / size * VISIBLE_GRID).astype(np.int64), 0, VISIBLE_GRID - 1)
+
+    cell = cells(plane)
+    nearest = np.full((VISIBLE_GRID, VISIBLE_GRID), -np.inf)
+    np.maximum.at(nearest, (cell[:, 0], cell[:, 1]), samples @ d)
+    pc = cells(np.column_stack([p @ a, p @ b]))
+    depth_range = float(np.ptp(samples @ d)) or 1.0
+    return p @ d >= nearest[pc[:, 0], pc[:, 1]] - VISIBLE_TOLERANCE * depth_range
 
 
 def unit_frame(vertices, up="+y"):
-    """Vertices upright (``up`` along +y), moved to their bounding-box centre and scaled to radius 1, float32."""
+    """Vertices in view coordinates (``up`` along +y, or a view frame), moved to their
+    bounding-box centre and scaled to radius 1, float32."""
     v = upright(vertices, up)
     centre = 0.5 * (v.min(0) + v.max(0))
     radius = np.linalg.norm(v - centre, axis=1).max() or 1.0

@@ -10,9 +10,9 @@ from traitlets import Int, TraitError, validate
 
 from ..analysis import CollectionAnalysis
 from ..correspondence import analyze_collection
-from .camera import checked_up, up_axis
+from .camera import checked_up
 from .colors import DEFAULT_CMAP
-from .display import Paint, joint_paint
+from .display import Paint, joint_paint, pair_frames
 from .html import Pane, document, paint_state
 from .model import ColourState
 from .plot import agg_figure, canvas_png
@@ -33,7 +33,9 @@ class CollectionModel(ColourState):
     maps : sequence of int arrays, optional
     k : int
     up : str, optional
-        The shapes' up axis; default detected from the target and the first source.
+        The target's up axis; default detected (with the first map's evidence).
+        Each source is turned into the target's frame by its map
+        (:func:`mapwidget.viz.camera.pair_views` with ``anchor="target"``).
     **analysis_kwargs
         Passed to :func:`mapwidget.analyze_collection`.
     """
@@ -42,6 +44,14 @@ class CollectionModel(ColourState):
     map_index = Int(None, allow_none=True).tag(sync=True)
 
     STATE = ("function", "map_index", "cmap", "color_range")
+
+    def frames(self, i: int):
+        """View frames of source ``i`` and the target: the target on its own up axis
+        (:attr:`up`), the source turned into its frame by map ``i``."""
+        if i not in self._frames:
+            c = self.collection
+            self._frames[i] = pair_frames(c.sources[i], c.target, c.maps[i], up=self.up, anchor="target")
+        return self._frames[i]
 
     def __init__(self, sources, target=None, maps=None, k=30, cmap=DEFAULT_CMAP, *, up=None, **analysis_kwargs):
         self._ready = False
@@ -54,7 +64,11 @@ class CollectionModel(ColourState):
                 )
             self.collection = analyze_collection(sources, target, maps, k=k, **analysis_kwargs)
         c = self.collection
-        self.up = up_axis(c.target, c.sources[0]) if up is None else checked_up(up)
+        # the target stands on its own up axis; each source is turned into its frame by its map
+        self._frames: dict = {}
+        self.up = (
+            checked_up(up) if up is not None else pair_frames(c.sources[0], c.target, c.maps[0], anchor="target").up
+        )
         super().__init__(cmap=cmap)
         self._start_state()
 
@@ -99,7 +113,9 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
     maps : sequence of int arrays, optional
     k : int
     up : str, optional
-        The shapes' up axis; default detected from the target and the first source.
+        The target's up axis; default detected (with the first map's evidence).
+        Each source is turned into the target's frame by its map
+        (:func:`mapwidget.viz.camera.pair_views` with ``anchor="target"``).
     **analysis_kwargs
         Passed to :func:`mapwidget.analyze_collection`.
 
@@ -131,7 +147,7 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         CollectionModel.__init__(self, sources, target, maps, k, cmap, up=up, **analysis_kwargs)
         c = self.collection
         self._size = (width, height)
-        self.target_view = ShapeView(c.target, width, height, up=self.up)
+        self.target_view = ShapeView(c.target, width, height, up=self.frames(0)[1])
         self._source_views: dict = {}
         self.function_slider = w.IntSlider(value=1, min=1, max=c.k, description="function", continuous_update=False)
         names = [(f"{i}: {s.name or 'source'}", i) for i, s in enumerate(c.sources)]
@@ -166,7 +182,7 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
 
     def source_view(self, i):
         if i not in self._source_views:
-            self._source_views[i] = ShapeView(self.collection.sources[i], *self._size, up=self.up)
+            self._source_views[i] = ShapeView(self.collection.sources[i], *self._size, up=self.frames(i)[0])
         return self._source_views[i]
 
     def page(self, n_functions: int = 10) -> str:
@@ -176,7 +192,8 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         js = list(dict.fromkeys([*range(min(int(n_functions), c.k)), self.function - 1]))
         shown = {j: (self.map_index if self.map_index is not None else c.most_distorting(j)) for j in js}
         sources = sorted(set(shown.values()))
-        panes = [Pane(f"source-{i}", f"map {i}", c.sources[i]) for i in sources] + [Pane("target", "target", c.target)]
+        panes = [Pane(f"source-{i}", f"map {i}", c.sources[i], self.frames(i)[0]) for i in sources]
+        panes.append(Pane("target", "target", c.target, self.frames(sources[0])[1]))
         states = []
         for j in js:
             p = joint_paint(c, j, shown[j], cmap=self.cmap, color_range=self.color_range)
@@ -191,7 +208,6 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
             start=js.index(self.function - 1),
             singular_values=c.singular_values,
             k=c.k,
-            up=self.up,
         )
 
     def _snapshot_figure(self):
@@ -204,7 +220,7 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
             cmap=p.cmap,
             color_range=p.range,
             colorbar_label=p.bar_label.replace(" (fixed range)", ""),
-            up=self.up,
+            up=list(self.frames(i)),
         )
 
     def _draw(self, names):

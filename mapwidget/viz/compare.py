@@ -13,9 +13,8 @@ from ..config import overriding
 from ..correspondence import Correspondence
 from ..io import as_shape
 from ..spectrum import BasisStore
-from .camera import checked_up, up_axis
 from .colors import DEFAULT_CMAP, SCORE_CMAP, shared_range
-from .display import Paint, indicator_paint, regions_paint, score_paint, score_range
+from .display import Paint, indicator_paint, pair_frames, regions_paint, score_paint, score_range
 from .html import DEFAULT_FUNCTIONS, Pane, State, document
 from .model import SelectionState, one_of
 from .scene import ShapeView
@@ -36,7 +35,8 @@ class CompareModel(SelectionState):
     k : int
         Scale of the analyses and diagnoses.
     up : str, optional
-        The shapes' up axis; default detected from both.
+        The source's up axis; default detected. Each map turns the target into
+        the source's frame (:func:`mapwidget.viz.camera.pair_views`).
 
     Attributes
     ----------
@@ -64,7 +64,10 @@ class CompareModel(SelectionState):
             self.diagnoses = [pair.diagnose(k) for pair in pairs]
         first = self.diagnoses[0]
         self.k = k
-        self.up = up_axis(first.source, first.target) if up is None else checked_up(up)
+        # one source frame for every map; each map turns the target into it its own way
+        lead = pair_frames(first.source, first.target, first.map, up=up)
+        self.up = lead.up
+        self.frames = [lead] + [pair_frames(d.source, d.target, d.map, up=lead.up) for d in self.diagnoses[1:]]
         super().__init__(cmap=cmap)
         self._start_state()
 
@@ -123,7 +126,8 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
     width, height : int
         Size of each canvas.
     up : str, optional
-        The shapes' up axis; default detected from both.
+        The source's up axis; default detected. Each map turns the target into
+        the source's frame (:func:`mapwidget.viz.camera.pair_views`).
 
     Notes
     -----
@@ -141,8 +145,8 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
     def __init__(self, source, target, maps, k=30, width=260, height=220, cmap=DEFAULT_CMAP, *, up=None):
         CompareModel.__init__(self, source, target, maps, k, cmap, up=up)
         first = self.diagnoses[0]
-        self.source_views = [ShapeView(first.source, width, height, up=self.up) for _ in self.names]
-        self.target_views = [ShapeView(first.target, width, height, up=self.up) for _ in self.names]
+        self.source_views = [ShapeView(first.source, width, height, up=f[0]) for f in self.frames]
+        self.target_views = [ShapeView(first.target, width, height, up=f[1]) for f in self.frames]
         self.view_buttons = w.ToggleButtons(options=list(self.VIEWS), description="view")
         self.index_slider = w.IntSlider(value=1, min=1, max=k, description="indicator", continuous_update=False)
         self.end_buttons = w.ToggleButtons(options=["stretch", "shrink"], description="end")
@@ -175,8 +179,8 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
         panes = []
         for i, (name, d) in enumerate(zip(self.names, self.diagnoses)):
             panes += [
-                Pane(f"source-{i}", f"{name}: source", d.source),
-                Pane(f"target-{i}", f"{name}: target", d.target),
+                Pane(f"source-{i}", f"{name}: source", d.source, self.frames[i][0]),
+                Pane(f"target-{i}", f"{name}: target", d.target, self.frames[i][1]),
             ]
         k = min(d.analysis.k for d in self.diagnoses)
         r = min(int(n_functions), k)
@@ -198,7 +202,6 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
             panes,
             states,
             start=start,
-            up=self.up,
         )
 
     def _state(self, label, group, paints):
@@ -216,13 +219,16 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
         if self.view == "regions":  # the picture shows each source's score, on one scale for every map
             lo_hi = score_range(np.concatenate([d.score for d in self.diagnoses]))
             panels = [(d.source, d.score, f"{name}: score") for name, d in zip(self.names, self.diagnoses)]
-            return plot_shapes(panels, ncols=1, shared=True, cmap=SCORE_CMAP, color_range=lo_hi, up=self.up)
+            return plot_shapes(
+                panels, ncols=1, shared=True, cmap=SCORE_CMAP, color_range=lo_hi, up=[f[0] for f in self.frames]
+            )
         paints = self.paints()
         panels = []
         for name, d, p in zip(self.names, self.diagnoses, paints):
             panels += [(d.source, p.source, f"{name}: source"), (d.target, p.target, f"{name}: target")]
         first = paints[0]
-        return plot_shapes(panels, ncols=2, shared=True, cmap=first.cmap, color_range=first.range, up=self.up)
+        frames = [frame for f in self.frames for frame in f]
+        return plot_shapes(panels, ncols=2, shared=True, cmap=first.cmap, color_range=first.range, up=frames)
 
     def _draw(self, names):
         paints = self.paints()

@@ -34,6 +34,7 @@ import numpy as np
 from ..analysis import CollectionAnalysis, MapAnalysis, checked_positions
 from ..diagnosis import REGION_LEVEL, MapDiagnosis
 from ..shape import Shape
+from .camera import PairViews, checked_up, frame, pair_views, up_axis
 from .colors import (
     DEFAULT_CMAP,
     REGION_PALETTE,
@@ -56,6 +57,7 @@ __all__ = [
     "error_paint",
     "score_range",
     "needs_shapes",
+    "pair_frames",
 ]
 
 #: Grey of a shape that a view leaves uncoloured (the target in the error view).
@@ -260,3 +262,19 @@ def error_paint(errors: np.ndarray, n_target: int, known: int) -> Paint:
         target_label="",
         bar_label=f"true geodesic error / √area ({known} known vertices; others show the nearest one's)",
     )
+
+
+def pair_frames(source: Shape, target: Shape, t=None, *, up=None, anchor: str = "source") -> PairViews:
+    """The view frames every picture of a pair uses (:func:`mapwidget.viz.camera.pair_views`).
+
+    With a point map ``t`` (source → target) the non-anchor shape is turned
+    into the anchor's frame by the map. Without one (an :func:`mapwidget.analyze_fmap`
+    result) each shape stands on its own up axis, ``up`` naming the anchor's.
+    """
+    if t is not None:
+        return pair_views(source, target, t, up=up, anchor=anchor)
+    if anchor == "source":
+        first_up = up_axis(source) if up is None else checked_up(up)
+        return PairViews(frame(first_up), frame(up_axis(target)), up=first_up, turned=False)
+    first_up = up_axis(target) if up is None else checked_up(up)
+    return PairViews(frame(up_axis(source)), frame(first_up), up=first_up, turned=False)

@@ -32,10 +32,10 @@ import numpy as np
 from ..analysis import MapAnalysis
 from ..geometry import vertex_normals
 from ..shape import Shape
-from .camera import checked_up, unit_frame, up_axis
+from .camera import unit_frame
 from .colors import DEFAULT_CMAP
 from .deps import require
-from .display import Paint, global_paint, indicator_paint, indicator_position, needs_shapes
+from .display import Paint, global_paint, indicator_paint, indicator_position, needs_shapes, pair_frames
 
 __all__ = [
     "save_html",
@@ -62,6 +62,8 @@ class Pane:
     id: str
     title: str
     shape: Shape
+    #: the view frame (:func:`mapwidget.viz.camera.frame`); None: the page's ``up``
+    frame: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -107,7 +109,7 @@ def _three_js():
 
 
 def _shape_data(pane, up):
-    positions = unit_frame(pane.shape.vertices, up)
+    positions = unit_frame(pane.shape.vertices, up if pane.frame is None else pane.frame)
     return {
         "id": pane.id,
         "title": pane.title,
@@ -215,7 +217,7 @@ def page(
     source, target = needs_shapes(analysis, "save_html")
     if analysis.map is None:
         raise ValueError("save_html needs the point map for its global view (an analysis from analyze_map)")
-    up = up_axis(source, target) if up is None else checked_up(up)
+    frames = pair_frames(source, target, analysis.map, up=up)
     start = indicator_position(analysis, index)
     r = min(int(n_functions), analysis.k)
     positions = list(dict.fromkeys([*range(r), *range(analysis.k - 1, analysis.k - 1 - r, -1)]))
@@ -232,13 +234,14 @@ def page(
     )
     return document(
         f"{source.name or 'source'} -> {target.name or 'target'}",
-        [Pane("source", "source M", source), Pane("target", "target N", target)],
+        [Pane("source", "source M", source, frames[0]), Pane("target", "target N", target, frames[1])],
         states,
         start=positions.index(start),
         singular_values=analysis.singular_values,
         k=analysis.k,
-        subtitle=f"k = {analysis.k}" + ("" if analysis.operator == "area" else f", {analysis.operator}"),
-        up=up,
+        subtitle=f"k = {analysis.k}"
+        + ("" if analysis.operator == "area" else f", {analysis.operator}")
+        + (f" · {frames.note}" if frames.note else ""),
     )
 
 

@@ -54,8 +54,8 @@ class PairScene:
 
     def __init__(self, model: MapModel, width: int, height: int):
         self.model = model
-        self.source_view = ShapeView(model.source, width, height, pickable=True, up=model.up)
-        self.target_view = ShapeView(model.target, width, height, up=model.up)
+        self.source_view = ShapeView(model.source, width, height, pickable=True, up=model.frames[0])
+        self.target_view = ShapeView(model.target, width, height, up=model.frames[1])
         self.widget = w.HBox([self.source_view.renderer, self.target_view.renderer])
         self._links: list = []
         self._syncing = False
@@ -455,13 +455,15 @@ class MapInspector(MapModel, Inspector, w.VBox):
         states += list(views.values())
         return document(
             f"{self.source.name or 'source'} -> {self.target.name or 'target'}",
-            [Pane("source", "source M", self.source), Pane("target", "target N", self.target)],
+            [
+                Pane("source", "source M", self.source, self.frames[0]),
+                Pane("target", "target N", self.target, self.frames[1]),
+            ],
             states,
             start=start,
             singular_values=a.singular_values,
             k=a.k,
-            subtitle=f"k = {a.k}" + ("" if a.operator == "area" else f", {a.operator}"),
-            up=self.up,
+            subtitle=f"k = {a.k}" + ("" if a.operator == "area" else f", {a.operator}") + _note(self.frames),
         )
 
     def save_html(self, path, n_functions: int = DEFAULT_FUNCTIONS):
@@ -478,7 +480,7 @@ class MapInspector(MapModel, Inspector, w.VBox):
                 [(self.source, paint.source, f"{paint.source_label} on M")],
                 cmap=paint.cmap,
                 colorbar=True,
-                up=self.up,
+                up=self.frames[0],
                 **kwargs,
             )
         return plot_analysis(
@@ -491,3 +493,8 @@ class MapInspector(MapModel, Inspector, w.VBox):
             lines=self.lines,
             **kwargs,
         )
+
+
+def _note(frames) -> str:
+    """The frames' note for a subtitle ("" when source and target frames agree)."""
+    return f" · {frames.note}" if frames.note else ""

@@ -29,9 +29,17 @@ from ..measures import MEASURES
 from ..metrics import geodesic_error
 from ..nearest import nearest_neighbors
 from ..spec import SpectralSpec
-from .camera import checked_up, up_axis
 from .colors import DEFAULT_CMAP, checked_range
-from .display import Paint, error_paint, global_paint, indicator_paint, needs_shapes, regions_paint, score_paint
+from .display import (
+    Paint,
+    error_paint,
+    global_paint,
+    indicator_paint,
+    needs_shapes,
+    pair_frames,
+    regions_paint,
+    score_paint,
+)
 
 __all__ = ["Model", "ColourState", "SelectionState", "MapModel", "one_of", "VIEWS"]
 
@@ -172,7 +180,8 @@ class MapModel(SelectionState):
     t_true, mask : (n_source,) ndarray, optional
         Ground truth: adds the ``"error"`` view.
     up : str, optional
-        The shapes' up axis; default detected from both.
+        The source's up axis; default detected. The target is drawn in the
+        source's frame, turned by the map (:func:`mapwidget.viz.camera.pair_views`).
     landmarks : sequence of int
     **options
         ``k_source``, ``normalize``, ``hks_time``, ``solver`` (the analysis),
@@ -188,6 +197,9 @@ class MapModel(SelectionState):
     correspondence : Correspondence or None
     views, measures : tuple of str
     up : str
+        The source's up axis.
+    frames : PairViews
+        The view frames of source and target (:func:`mapwidget.viz.display.pair_frames`).
     """
 
     k = Int(30, help="the scale").tag(sync=True)
@@ -292,7 +304,9 @@ class MapModel(SelectionState):
         else:
             self.views = ("indicators", "regions", "score") + (("error",) if t_true is not None else ())
         self.analysis = self._at(full, min(k, full.max_k))
-        self.up = up_axis(self.source, self.target) if up is None else checked_up(up)
+        # the view frames of both shapes: the target turned into the source's frame by the map
+        self.frames = pair_frames(self.source, self.target, full.map, up=up)
+        self.up = self.frames.up
         super().__init__(
             k=self.analysis.k,
             measure=label,

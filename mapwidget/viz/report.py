@@ -16,7 +16,9 @@ import numpy as np
 from ..diagnosis import REGION_LEVEL, MapDiagnosis
 from ..evaluation import RANKING, ROW_FIELDS, rank_correlation
 from ..shape import Shape
+from .camera import up_axis
 from .colors import SCORE_CMAP
+from .display import pair_frames
 from .static import draw_shape
 
 __all__ = ["write_report", "write_diagnosis_report", "thumbnail_png"]
@@ -31,14 +33,19 @@ def _png(fig, dpi):
     return buf.getvalue()
 
 
-def thumbnail_png(vertices, faces, score, size: float = 1.6, dpi: int = 80) -> bytes:
-    """A small PNG of a source shape coloured by its diagnosis score (shared range 0..2 × region level)."""
+def thumbnail_png(vertices, faces, score, size: float = 1.6, dpi: int = 80, *, up=None) -> bytes:
+    """A small PNG of a source shape coloured by its diagnosis score (shared range 0..2 × region level).
+
+    ``up`` is the shape's up axis or view frame (as :func:`mapwidget.viz.display.pair_frames`
+    gives); default detected from the shape alone.
+    """
     import matplotlib.pyplot as plt
 
+    shape = Shape(vertices, faces)
     fig = plt.figure(figsize=(size, size))
     fig.subplots_adjust(0, 0, 1, 1)
     ax = fig.add_subplot(1, 1, 1, projection="3d")
-    draw_shape(ax, Shape(vertices, faces), score, 0.0, 2 * REGION_LEVEL, SCORE_CMAP, zoom=1.9)
+    draw_shape(ax, shape, score, 0.0, 2 * REGION_LEVEL, SCORE_CMAP, zoom=1.9, up=up_axis(shape) if up is None else up)
     return _png(fig, dpi)
 
 
@@ -160,7 +167,11 @@ def write_report(
         rank = "" if row.get("rank") is None else row["rank"]
         image = ""
         if th is not None:
-            image = f"<img alt='score' src='{_data_uri(thumbnail_png(th['vertices'], th['faces'], th['score']))}'>"
+            up = None
+            if th.get("target") is not None:  # the source's frame, from both shapes' evidence and the map
+                up = pair_frames(Shape(th["vertices"], th["faces"]), th["target"], th["map"])[0]
+            png = thumbnail_png(th["vertices"], th["faces"], th["score"], up=up)
+            image = f"<img alt='score' src='{_data_uri(png)}'>"
         status = "ok" if row["status"] == "ok" else f"failed: {row['error']}"
         cells = [
             f"<td class='n'>{rank}</td>",

@@ -21,10 +21,10 @@ from ..diagnosis import MapDiagnosis
 from ..geometry import face_normals, vertex_normals
 from ..metrics import ErrorCurve, detection_auc, geodesic_error
 from ..shape import Shape
-from .camera import checked_up, up_axis, upright
+from .camera import checked_up, frame, up_axis, upright, visible
 from .colors import DEFAULT_CMAP, POINT_PALETTE, REGION_PALETTE, SCORE_CMAP, checked_range, shared_range, to_rgb
 from .deps import require
-from .display import indicator_paint, indicator_position, regions_paint, score_paint, score_range
+from .display import indicator_paint, indicator_position, pair_frames, regions_paint, score_paint, score_range
 
 if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
     from matplotlib.axes import Axes
@@ -90,24 +90,43 @@ def facing_azimuth(points, values, faces=None, elev=20.0, default=DEFAULT_AZIM):
     return float(azims[int(np.argmax(seen))] % 360.0)
 
 
-def _shape_azimuths(panels, values, up, elev):
+def _shape_azimuths(panels, values, frames, elev):
     """One camera per shape of a grid: the same shape is seen from the same side in
     every panel, the side where its panels' strongest values (each scaled to 1) lie."""
-    strength, shapes = {}, {}
-    for (shape, _, _), v in zip(panels, values):
+    strength, shapes, first = {}, {}, {}
+    for (shape, _, _), v, f in zip(panels, values, frames):
         x = np.abs(v) if v.min() < 0 < v.max() else v - v.min()
         x = x / (x.max() or 1.0)
         strength[id(shape)] = strength.get(id(shape), 0.0) + x
         shapes[id(shape)] = shape
+        first.setdefault(id(shape), f)
     return {
-        key: facing_azimuth(_plot_coordinates(shape.vertices, up), strength[key], shape.faces, elev)
+        key: facing_azimuth(_plot_coordinates(shape.vertices, first[key]), strength[key], shape.faces, elev)
         for key, shape in shapes.items()
     }
 
 
-def _figure_up(up, *shapes):
-    """The up axis of a figure: ``up`` checked, or detected from its shapes together."""
-    return up_axis(*dict.fromkeys(shapes)) if up is None else checked_up(up)
+def pair_azimuths(views, source, source_values, target, target_values, elev, azim):
+    """Camera azimuths of a pair's two panels: ``azim`` for both when given; else the side
+    where the source's strongest values face the viewer, for both shapes when the map
+    turned the target into the source's frame (corresponding parts face the same way),
+    each its own side otherwise."""
+    if azim is not None:
+        return azim, azim
+    side = facing_azimuth(_plot_coordinates(source.vertices, views[0]), source_values, source.faces, elev)
+    if views.turned:
+        return side, side
+    return side, facing_azimuth(_plot_coordinates(target.vertices, views[1]), target_values, target.faces, elev)
+
+
+def _panel_frames(up, shapes):
+    """One view frame per panel: ``up`` (an axis or a frame) for all, a sequence of
+    frames one per panel, or each shape on its own up axis."""
+    if up is None:
+        return [frame(up_axis(shape)) for shape in shapes]
+    if isinstance(up, (list, tuple)) and len(up) == len(shapes) and not isinstance(up[0], (int, float)):
+        return [frame(u) for u in up]
+    return [frame(up if isinstance(up, np.ndarray) else checked_up(up))] * len(shapes)
 
 
 def draw_shape(
@@ -176,14 +195,38 @@ def draw_shape(
     if point_colors is None:
         point_colors = POINT_PALETTE[np.arange(points.size) % len(POINT_PALETTE)]
     p = v[points]
-    # drawn over the surface: mplot3d's depth sorting would bury points in it
+    seen = visible(p, v, f, view_direction(elev, azim))
+    # drawn over the surface (mplot3d's depth sorting would bury points in it), so
+    # only the points on the side facing the viewer: the others would show through
     ax.computed_zorder = False
     poly.set_zorder(1)
     ax.scatter(
-        p[:, 0], p[:, 1], p[:, 2], c=point_colors, s=30, edgecolors="black", linewidths=0.6, depthshade=False, zorder=5
+        p[seen, 0],
+        p[seen, 1],
+        p[seen, 2],
+        c=np.asarray(point_colors)[seen],
+        s=30,
+        edgecolors="black",
+        linewidths=0.6,
+        depthshade=False,
+        zorder=5,
     )
     x, y, _ = proj3d.proj_transform(p[:, 0], p[:, 1], p[:, 2], ax.get_proj())
-    return np.column_stack([x, y])
+    xy = np.column_stack([x, y])
+    xy[~seen] = np.nan  # hidden: no line is drawn to it
+    return xy
+
+
+def view_direction(elev, azim):
+    """From the shape towards a matplotlib 3D camera at ``elev``, ``azim`` (degrees), in plot coordinates."""
+    e, a = np.radians(elev), np.radians(azim)
+    return np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
+
+
+def hidden_note(xy, what="marked points"):
+    """The caption "n of m marked points on the far side" for positions from :func:`draw_shape`, or ""."""
+    hidden = int(np.isnan(xy[:, 0]).sum()) if len(xy) else 0
+    return f"{hidden} of {len(xy)} {what} on the far side" if hidden else ""
 
 
 def join_points(fig, ax_a, xy_a, ax_b, xy_b, colors=None):
@@ -193,6 +236,8 @@ def join_points(fig, ax_a, xy_a, ax_b, xy_b, colors=None):
     if colors is None:
         colors = POINT_PALETTE[np.arange(len(xy_a)) % len(POINT_PALETTE)]
     for a, b, c in zip(xy_a, xy_b, colors):
+        if np.isnan(a).any() or np.isnan(b).any():  # one end is on the far side
+            continue
         fig.add_artist(
             ConnectionPatch(
                 xyA=tuple(a), coordsA=ax_a.transData, xyB=tuple(b), coordsB=ax_b.transData, color=c, lw=1.0, alpha=0.8
@@ -270,8 +315,10 @@ def plot_analysis(
         Camera angles (degrees); ``azim`` None turns each shape so that its
         strongest values face the viewer (:func:`facing_azimuth`).
     up : str, optional
-        The shapes' up axis (:data:`mapwidget.viz.camera.UP_AXES`); default
-        detected from both (:func:`mapwidget.viz.camera.up_axis`).
+        The source's up axis (:data:`mapwidget.viz.camera.UP_AXES`); default
+        detected. The target is drawn in the source's frame, turned by the map
+        (:func:`mapwidget.viz.camera.pair_views`); a map too inconsistent for
+        that says so above the panels.
     points : (n_points,) int array_like, optional
         Source vertices to mark (landmarks, picked vertices); their images
         ``T(x)`` are marked on N in the same colours.
@@ -290,7 +337,7 @@ def plot_analysis(
     index = indicator_position(analysis, index)
     if analysis.source is None or analysis.target is None:
         return _singular_values_only(plt, analysis, index, figsize, path, dpi)
-    up = _figure_up(up, analysis.source, analysis.target)
+    views = pair_frames(analysis.source, analysis.target, analysis.map, up=up)
     marked = _checked_points(points, analysis.source.n_vertices)
     images = None
     if marked is not None:
@@ -305,14 +352,20 @@ def plot_analysis(
     ax_m = fig.add_subplot(1, 3, 1, projection="3d")
     ax_n = fig.add_subplot(1, 3, 2, projection="3d")
     ax_s = fig.add_subplot(1, 3, 3)
-    xy_m = draw_shape(ax_m, analysis.source, w_m, vmin, vmax, cmap, elev, azim, up=up, points=marked)
-    xy_n = draw_shape(ax_n, analysis.target, w_n, vmin, vmax, cmap, elev, azim, up=up, points=images)
+    azim_m, azim_n = pair_azimuths(views, analysis.source, w_m, analysis.target, w_n, elev, azim)
+    xy_m = draw_shape(ax_m, analysis.source, w_m, vmin, vmax, cmap, elev, azim_m, up=views[0], points=marked)
+    xy_n = draw_shape(ax_n, analysis.target, w_n, vmin, vmax, cmap, elev, azim_n, up=views[1], points=images)
     if lines and marked is not None:
         join_points(fig, ax_m, xy_m, ax_n, xy_n)
     # the shape on one line, what it shows on the next: a long label (the shrink end's
     # smooth counterpart) on one line ran into the next panel's title
     ax_m.set_title(_plain(_named("source M", analysis.source) + f"\n{label_m}"), fontsize=10)
     ax_n.set_title(_plain(_named("target N", analysis.target) + f"\n{label_n}"), fontsize=10)
+    for ax, xy in ((ax_m, xy_m), (ax_n, xy_n)):
+        if hidden_note(xy):  # inside the panel: the figure keeps its size
+            ax.text2D(0.02, 0.02, hidden_note(xy), transform=ax.transAxes, fontsize=7, color="0.3")
+    if views.note:
+        fig.text(0.5, 0.99, views.note, ha="center", va="top", fontsize=8, color="tab:red")
     plot_singular_values(ax_s, analysis.singular_values, selected=index)
     ax_s.set_title(sv_title(analysis), fontsize=10)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
@@ -383,8 +436,10 @@ def plot_shapes(
     elev, azim : float
         Camera angles (degrees); ``azim`` None turns each shape so that its
         strongest values face the viewer, one side per shape for all its panels.
-    up : str, optional
-        The shapes' up axis; default detected from all of them together.
+    up : str, (3, 3) array or sequence, optional
+        The up axis (or view frame, see :func:`mapwidget.viz.camera.frame`) of
+        every panel, or one frame per panel (as :func:`mapwidget.viz.camera.pair_views`
+        gives for shapes a map joins); default each shape on its own up axis.
     path : str, optional
         Save the figure there.
 
@@ -404,7 +459,7 @@ def plot_shapes(
         if len(groups) != len(panels):
             raise ValueError(f"shared has {len(groups)} labels but there are {len(panels)} panels; give one per panel")
     fixed = None if color_range is None else checked_range(color_range)
-    up = _figure_up(up, *(shape for shape, _, _ in panels))
+    frames = _panel_frames(up, [shape for shape, _, _ in panels])
     ncols = len(panels) if ncols is None else int(ncols)
     nrows = -(-len(panels) // ncols)
     fig = plt.figure(figsize=(panel_size * ncols, panel_size * nrows * 1.05))
@@ -421,11 +476,11 @@ def plot_shapes(
     order = list(dict.fromkeys(groups))
     ranges = {g: fixed or shared_range(*[v for v, h in zip(values, groups) if h == g]) for g in order}
     axes: dict = {g: [] for g in order}
-    azims = _shape_azimuths(panels, values, up, elev) if azim is None else {}
+    azims = _shape_azimuths(panels, values, frames, elev) if azim is None else {}
     for i, ((shape, _, title), v, g) in enumerate(zip(panels, values, groups)):
         ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
         lo, hi = ranges[g]
-        draw_shape(ax, shape, v, lo, hi, cmap, elev, azims.get(id(shape), azim), zoom, up=up)
+        draw_shape(ax, shape, v, lo, hi, cmap, elev, azims.get(id(shape), azim), zoom, up=frames[i])
         ax.set_title(title, fontsize=10)
         axes[g].append(ax)
     if colorbar:
@@ -557,7 +612,7 @@ def plot_diagnosis(
     plt = require("matplotlib.pyplot", "a static figure")
 
     d = diagnosis
-    up = _figure_up(up, d.source, d.target)
+    views = pair_frames(d.source, d.target, d.map, up=up)
     n_panels = 3 + (t_true is not None)
     fig = plt.figure(figsize=(3.4 * n_panels, 4.4))
     # room under the panels for the region lines (one per region shown, and the verdict)
@@ -567,22 +622,18 @@ def plot_diagnosis(
     assert score.range is not None
     vmin, vmax = score.range
     ax = fig.add_subplot(1, n_panels, 1, projection="3d")
-    if azim is None:
-        source_azim = facing_azimuth(_plot_coordinates(d.source.vertices, up), d.score, d.source.faces, elev)
-        target_azim = facing_azimuth(_plot_coordinates(d.target.vertices, up), score.target, d.target.faces, elev)
-    else:
-        source_azim = target_azim = azim
-    draw_shape(ax, d.source, score.source, vmin, vmax, SCORE_CMAP, elev, source_azim, zoom=1.7, up=up)
+    source_azim, target_azim = pair_azimuths(views, d.source, d.score, d.target, score.target, elev, azim)
+    draw_shape(ax, d.source, score.source, vmin, vmax, SCORE_CMAP, elev, source_azim, zoom=1.7, up=views[0])
     ax.set_title("score on M (high = likely wrong)", fontsize=9)
     sm = plt.cm.ScalarMappable(cmap=SCORE_CMAP, norm=plt.Normalize(vmin, vmax))
     fig.colorbar(sm, ax=ax, orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="score")
     shown = min(len(d.regions), n_regions, len(REGION_PALETTE))
     regions = regions_paint(d, shown)
     ax = fig.add_subplot(1, n_panels, 2, projection="3d")
-    draw_shape(ax, d.source, None, 0, 1, colors=regions.source_rgb, elev=elev, azim=source_azim, zoom=1.7, up=up)
+    draw_shape(ax, d.source, None, 0, 1, colors=regions.source_rgb, elev=elev, azim=source_azim, zoom=1.7, up=views[0])
     ax.set_title(f"{len(d.regions)} problem region(s) on M", fontsize=9)
     ax = fig.add_subplot(1, n_panels, 3, projection="3d")
-    draw_shape(ax, d.target, None, 0, 1, colors=regions.target_rgb, elev=elev, azim=target_azim, zoom=1.7, up=up)
+    draw_shape(ax, d.target, None, 0, 1, colors=regions.target_rgb, elev=elev, azim=target_azim, zoom=1.7, up=views[1])
     ax.set_title("where they go on N (same colours)", fontsize=9)
     lines = [
         f"region {i + 1}: {100 * r.area_fraction:.1f}% of M, score {r.mean_score:.1f}, {r.dominant}"
@@ -604,20 +655,28 @@ def plot_diagnosis(
             elev=elev,
             azim=source_azim,
             zoom=1.7,
-            up=up,
+            up=views[0],
         )
-        p = _plot_coordinates(d.source.vertices[idx], up)
+        v = _plot_coordinates(d.source.vertices, views[0])
+        p = v[idx]
+        # only the known points on the side facing the viewer: the others would show through
+        seen = visible(p, v, d.source.faces, view_direction(elev, source_azim))
         hi = max(2 * error_level, float(np.percentile(err, 95)))
-        sc = ax.scatter(p[:, 0], p[:, 1], p[:, 2], c=err, cmap=SCORE_CMAP, vmin=0, vmax=hi, s=6, depthshade=False)
+        ax.computed_zorder = False
+        sc = ax.scatter(
+            p[seen, 0], p[seen, 1], p[seen, 2], c=err[seen], cmap=SCORE_CMAP, vmin=0, vmax=hi, s=6, depthshade=False
+        )
         labels = err > error_level
         auc = detection_auc(d.score[idx], labels) if 0 < labels.sum() < labels.size else float("nan")
         ax.set_title(
-            f"true error at {idx.size} known points\nAUC of score vs error > {error_level:g}: {auc:.2f}", fontsize=9
+            f"true error at {idx.size} known points ({int(seen.sum())} on this side)\n"
+            f"AUC of score vs error > {error_level:g}: {auc:.2f}",
+            fontsize=9,
         )
         fig.colorbar(
             sc, ax=ax, orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="geodesic error / √area"
         )
-    fig.suptitle(_plain(d.summary()), fontsize=9)
+    fig.suptitle(_plain(d.summary() + (f"\n{views.note}" if views.note else "")), fontsize=9)
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return fig

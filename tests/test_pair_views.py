@@ -1,0 +1,225 @@
+"""Pair-aligned views (#19): the target drawn in its source's frame, turned by the map.
+
+`pair_views(source, target, t)` gives two rotations from world to view
+coordinates. The checks: on the shared real maps the target's true up agrees
+with the source's on screen; a target written in another file convention, or
+turned by any rotation, is drawn the same way; a map of random indices says so
+instead of turning anything; points are drawn only where the viewer sees them.
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import mapwidget as mw
+from mapwidget import datasets
+from mapwidget.shape import Shape
+from mapwidget.viz.camera import FIT_LIMIT, frame, pair_views, rigid_fit, visible
+from mapwidget.viz.display import pair_frames
+
+Z, Y = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
+#: "Agrees": the two true ups within 18° of each other on screen.
+AGREE_ON_SCREEN = 0.95
+#: Sumner poses whose up the contact rule misreads for the posed shape alone and whose
+#: pose leans more than the fit's match angle (26°) against the reference: no rule here
+#: tells their up; listed so that a fix shows up as a failure of this list.
+MISREAD_POSES = {"cat-04", "cat-05", "cat-07", "lion-05", "lion-07"}
+
+
+def _agreement(views, up_source, up_target):
+    """Cosine between the source's and the target's true up, both on screen."""
+    return float((views[0] @ up_source) @ (views[1] @ up_target))
+
+
+def _real_pairs(data: Path):
+    """(name, source, target, map, up vector, mean error or None) for the shared maps."""
+    shapes: dict = {}
+
+    def shape(path):
+        if path not in shapes:
+            shapes[path] = mw.load_shape(path)
+        return shapes[path]
+
+    for folder, method, base in [
+        ("tosca5k", "wks_direct", 1),
+        ("tosca_noniso", "bim", 0),
+        ("tosca_noniso", "bcicp", 1),
+    ]:
+        for f in sorted(glob.glob(str(data / folder / "maps" / method / "*.map"))):
+            stem = os.path.basename(f)[:-4]
+            if folder == "tosca_noniso":
+                cut = stem.index("_8_", 1)
+                a, b = stem[:cut], stem[cut + 1 :]
+            else:
+                a, b = stem.split("_", 1)
+            s, g = shape(str(data / folder / f"{a}.off")), shape(str(data / folder / f"{b}.off"))
+            t = mw.load_map(f, base=base)
+            truth, mask = mw.map_from_vts(
+                str(data / folder / "corres" / f"{a}.vts"), str(data / folder / "corres" / f"{b}.vts"), s.n_vertices
+            )
+            # straight-line error at the landmarks (≤ the geodesic one, and cheap), in √area
+            gap = np.linalg.norm(g.vertices[t[mask]] - g.vertices[truth[mask]], axis=1)
+            yield f"{method} {a}->{b}", s, g, t, Z, float(gap.mean() / np.sqrt(g.area))
+    for f in sorted(glob.glob(str(data / "camel_gallop" / "maps" / "*"))):
+        a, b = os.path.basename(f).split("_to_")
+        s = shape(str(data / "camel_gallop" / f"camel-gallop-{int(a):02d}.off"))
+        g = shape(str(data / "camel_gallop" / f"camel-gallop-{int(b):02d}.off"))
+        yield f"camel {a}->{b}", s, g, np.loadtxt(f, dtype=np.int64), Y, None
+    for animal in ("cat", "lion"):
+        reference = shape(str(data / "sumner" / f"{animal}-00.off"))
+        for i in range(1, 10):
+            posed = shape(str(data / "sumner" / "poses" / f"{animal}-0{i}.off"))
+            identity = np.arange(posed.n_vertices)
+            yield f"sumner {animal}-0{i}->00", posed, reference, identity, Y, 0.0
+            yield f"sumner {animal}-00->0{i}", reference, posed, identity, Y, 0.0
+
+
+@pytest.fixture(scope="module")
+def real(data):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the maps' own warnings (ties, tears) are not under test here
+        return list(_real_pairs(data))
+
+
+def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
+    """Every map with mean error < 0.2 √area (or no truth: camel, identities of poses)."""
+    wrong, checked = [], 0
+    for name, s, g, t, up, err in real:
+        if err is not None and err >= 0.2:
+            continue
+        checked += 1
+        views = pair_views(s, g, t)
+        if _agreement(views, up, up) < AGREE_ON_SCREEN:
+            wrong.append(name)
+    assert checked >= 100, checked
+    # every TOSCA, non-isometric and camel map agrees; the misses are the listed poses
+    assert all(n.startswith("sumner") for n in wrong), wrong
+    posed = {n.split()[1].replace("-00->", "-").replace("->00", "") for n in wrong}
+    assert posed <= MISREAD_POSES, wrong
+    assert len(wrong) <= 10, wrong
+
+
+def test_a_target_written_in_another_convention_is_drawn_the_same(real):
+    """A y-up copy (or any axis rotation that keeps its up among ±y, ±z) of a z-up target: the same picture."""
+    rng = np.random.default_rng(0)
+    group = Rotation.create_group("O").as_matrix()  # the 24 rotations between file conventions
+    for name, s, g, t, up, err in real[::5]:
+        if err is None or err >= 0.2 or any(pose in name for pose in MISREAD_POSES):
+            continue
+        views = pair_views(s, g, t)
+        axes = [Q for Q in group if abs((Q @ up)[0]) < 0.5]  # the 16 that write its up as y or z
+        Q = axes[rng.integers(len(axes))]
+        turned = pair_views(s, Shape(g.vertices @ Q.T, g.faces), t)
+        # the same screen coordinates for every target vertex: R_turned @ Q == R
+        np.testing.assert_allclose(turned[1] @ Q, views[1], atol=1e-6, err_msg=name)
+        np.testing.assert_allclose(turned[0], views[0], atol=1e-12, err_msg=name)
+
+
+def test_a_randomly_turned_target_is_stood_up_by_the_map(real):
+    """Any rotation: the fit stands the target up as the source stands, within the pose's lean."""
+    rng = np.random.default_rng(1)
+    agree = []
+    for name, s, g, t, up, _ in real:
+        if not name.startswith(("wks_direct david", "wks_direct horse", "wks_direct centaur", "camel 1->")):
+            continue  # shapes in near-identical poses, where the fit alone says which way is up
+        Q = Rotation.random(random_state=rng).as_matrix()
+        views = pair_views(s, Shape(g.vertices @ Q.T, g.faces), t)
+        agree.append(_agreement(views, up, Q @ up))
+    assert len(agree) >= 8 and min(agree) > 0.85, np.round(agree, 3)
+
+
+def test_the_source_stands_upright_in_every_convention():
+    """The source's up from its own evidence (and the map's partner): every file convention reads right."""
+    d = datasets.demo_pair(subdivisions=3)
+    for up in ("+y", "+z", "-z"):
+        to_y = frame(up)
+        source = Shape(d.source.vertices @ to_y, d.source.faces)  # written with `up` as its up axis
+        views = pair_views(source, d.target, d.map)
+        np.testing.assert_allclose(views[0] @ to_y.T, np.eye(3), atol=1e-12)
+        assert views.up == up and views.note == ""
+
+
+def test_a_random_map_says_it_cannot_align_and_keeps_own_frames():
+    d = datasets.demo_pair(subdivisions=3)
+    t = np.random.default_rng(3).integers(0, d.target.n_vertices, d.source.n_vertices)
+    views = pair_views(d.source, d.target, t)
+    assert not views.turned and views.fit_error > FIT_LIMIT
+    assert views.note == "map too inconsistent to align: target shown in its own frame"
+    np.testing.assert_allclose(views[1], frame("+y"))  # the target on its own up axis
+    # the good map turns it, and says nothing
+    good = pair_views(d.source, d.target, d.map)
+    assert good.turned and good.note == "" and good.fit_error < FIT_LIMIT
+
+
+def test_rigid_fit_finds_a_rotation_and_ignores_a_wrong_part():
+    rng = np.random.default_rng(0)
+    X = rng.normal(size=(500, 3)) * [3.0, 1.0, 0.5]
+    R = Rotation.from_euler("xyz", [30, -50, 110], degrees=True).as_matrix()
+    Y = X @ R  # X = Y @ R.T
+    Y[:150] = rng.normal(size=(150, 3))  # 30 % of the pairs wrong
+    found, rms = rigid_fit(X, Y)
+    np.testing.assert_allclose(found, R, atol=1e-6)
+    assert rms < 1e-6
+    # a mirror image is fitted by a rotation, not a reflection
+    mirrored, _ = rigid_fit(X, X * [-1.0, 1.0, 1.0])
+    assert np.linalg.det(mirrored) == pytest.approx(1.0)
+
+
+def test_pair_views_refuses_a_map_of_the_wrong_length():
+    d = datasets.demo_pair(subdivisions=3)
+    with pytest.raises(ValueError, match=r"^map has 641 entries but the source shape has 642 vertices"):
+        pair_views(d.source, d.target, d.map[:-1])
+
+
+def test_pair_frames_without_a_map_stands_each_shape_on_its_own_axis():
+    d = datasets.demo_pair(subdivisions=3)
+    target = Shape(d.target.vertices @ frame("+z"), d.target.faces)  # written z-up
+    views = pair_frames(d.source, target, None)
+    np.testing.assert_allclose(views[0], frame("+y"))
+    np.testing.assert_allclose(views[1], frame("+z"))
+    assert not views.turned
+
+
+def test_points_behind_the_surface_are_not_visible():
+    import trimesh
+
+    m = trimesh.creation.icosphere(3)
+    sphere = Shape(m.vertices, m.faces)
+    v = sphere.vertices
+    seen = visible(v, v, sphere.faces, [0.0, 0.0, 1.0])
+    front, back = v[:, 2] > 0.2, v[:, 2] < -0.2
+    assert seen[front].all() and not seen[back].any()
+
+
+def test_static_figure_draws_only_the_visible_landmarks(monkeypatch):
+    """plot_analysis marks points on the side facing the viewer and counts the others in the title."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = datasets.demo_pair(subdivisions=3)
+    a = mw.analyze_map(d.source, d.target, d.map, k=10)
+    scattered = []
+
+    def spy(self, xs, ys, zs=0, *args, **kwargs):
+        scattered.append(len(np.atleast_1d(xs)))
+        return original(self, xs, ys, zs, *args, **kwargs)
+
+    from mpl_toolkits.mplot3d import Axes3D
+
+    original = Axes3D.scatter
+    monkeypatch.setattr(Axes3D, "scatter", spy)
+    points = np.arange(0, d.source.n_vertices, 20)  # all round the shape
+    fig = mw.plot_analysis(a, points=points, azim=0.0)
+    notes = [t.get_text() for t in fig.axes[0].texts]
+    assert 0 < scattered[0] < points.size  # some hidden
+    assert f"{points.size - scattered[0]} of {points.size} marked points on the far side" in notes
+    plt.close(fig)
