@@ -235,6 +235,22 @@ def test_next_indicator_and_global_view_change_both_canvases(page):
         assert np.abs(a - b).mean() > 0.5, "colours did not change for the global view"
 
 
+def test_texture_view_draws_per_face_checks_and_goes_back(page):
+    """The texture view adds a mesh with corners of its own per face to each scene (after
+    display): it must render, and the indicator view come back when chosen again."""
+    _, pg, errors, out, _ = page
+    (_, baseline), *seen = errors
+    before = _shots(pg, out, "before-texture")
+    texture = _click_and_wait(pg, pg.get_by_role("button", name="texture", exact=True).first, before, out, "texture")
+    for a, b in zip(texture, before):
+        assert np.abs(a - b).mean() > 0.5, "the texture view did not recolour the shapes"
+        assert _shape_mask(a).mean() > 0.05, "a texture view is empty"
+    back = _click_and_wait(pg, pg.get_by_role("button", name="indicators", exact=True).first, texture, out, "back")
+    for a, b in zip(back, before):
+        assert np.abs(a - b).mean() < 0.5, "the indicator view did not come back"
+    assert not _serious(errors[1:], baseline), _serious(errors[1:], baseline)
+
+
 def _drag(pg, canvas, dx=90):
     box = canvas.bounding_box()
     x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2

@@ -111,8 +111,15 @@ def test_the_page_works_offline_in_chromium(page_file):
         assert "Φ_M U20" in page.text_content("#barlabel")  # the shrink end is labelled as such
         page.select_option("#which", label="global view (XYZ colour transfer)")
         page.wait_for_timeout(300)
-        assert page.evaluate(PIXELS, "canvas-source")[1] != after[1]
+        global_view = page.evaluate(PIXELS, "canvas-source")
+        assert global_view[1] != after[1]
         assert "global view" in page.text_content("#barlabel")
+        # the texture: checks drawn one colour per face, on both shapes
+        page.select_option("#which", label="texture")
+        page.wait_for_timeout(300)
+        texture = page.evaluate(PIXELS, "canvas-source")
+        assert texture[1] != global_view[1] and texture[0] > 0.03
+        assert "texture transfer" in page.text_content("#barlabel")
         # one orbit turns both cameras
         box = page.locator("#canvas-source").bounding_box()
         before_drag = page.evaluate(PIXELS, "canvas-target")[1]

@@ -9,8 +9,11 @@ instead of turning anything; points are drawn only where the viewer sees them.
 
 from __future__ import annotations
 
+import base64
 import glob
+import json
 import os
+import re
 import warnings
 from pathlib import Path
 
@@ -22,7 +25,7 @@ import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.shape import Shape
 from mapwidget.viz.camera import FIT_LIMIT, frame, pair_views, rigid_fit, visible
-from mapwidget.viz.display import pair_frames
+from mapwidget.viz.display import pair_frames, texture_paint
 
 Z, Y = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
 #: "Agrees": the two true ups within 18° of each other on screen.
@@ -223,3 +226,63 @@ def test_static_figure_draws_only_the_visible_landmarks(monkeypatch):
     assert 0 < scattered[0] < points.size  # some hidden
     assert f"{points.size - scattered[0]} of {points.size} marked points on the far side" in notes
     plt.close(fig)
+
+
+# -- texture transfer --------------------------------------------------------------------
+def test_texture_carries_the_target_checks_through_the_map():
+    d = datasets.demo_pair(subdivisions=3)
+    views = pair_frames(d.source, d.target, d.map)
+    paint = texture_paint(d.source, d.target, d.map, views[1])
+    assert paint.faceted and paint.target_face_rgb.shape == (d.target.faces.shape[0], 3)
+    # the identity carries every check exactly; so does a map that only renumbers vertices
+    same = texture_paint(d.target, d.target, np.arange(d.target.n_vertices), views[1])
+    np.testing.assert_array_equal(same.source_face_rgb, same.target_face_rgb)
+    order = np.random.default_rng(0).permutation(d.target.n_vertices)
+    renumbered = Shape(d.target.vertices[order], np.argsort(order)[d.target.faces])
+    moved = texture_paint(renumbered, d.target, order, views[1])
+    np.testing.assert_array_equal(moved.source_face_rgb, same.target_face_rgb)
+    # two tones: the checks alternate (dark and light faces on the target)
+    shade = paint.target_face_rgb.max(axis=1) / paint.target_face_rgb.max()
+    assert (shade < 0.5).mean() > 0.2 and (shade > 0.6).mean() > 0.2
+    # a finer pattern has more check boundaries between neighbouring faces
+    fine = texture_paint(d.source, d.target, d.map, views[1], pattern_size=0.05)
+
+    def boundaries(p):
+        dark = p.target_face_rgb.max(axis=1) < 0.6 * p.target_face_rgb.max()
+        return np.count_nonzero(dark[:-1] != dark[1:])
+
+    assert boundaries(fine) > boundaries(paint)
+
+
+@pytest.mark.parametrize("size", [0, -0.1, float("nan"), "big"])
+def test_pattern_size_must_be_positive(size):
+    d = datasets.demo_pair(subdivisions=2)
+    a = mw.analyze_map(d.source, d.target, d.map, k=6)
+    with pytest.raises(ValueError, match=r"^pattern_size must be a positive number .* got "):
+        mw.plot_texture(a, pattern_size=size)
+
+
+def test_inspector_texture_view_paints_faces_and_goes_back():
+    pytest.importorskip("pythreejs")
+    from traitlets import TraitError
+
+    d = datasets.demo_pair(subdivisions=2)
+    ins = mw.MapInspector(d.source, d.target, d.map, k=6, k_max=12)
+    assert "texture" in ins.views
+    ins.view = "texture"
+    scene = ins.scene.source_view
+    assert scene.faceted.visible and not scene.mesh.visible
+    paint = ins.paint()
+    expected = np.rint(np.clip(np.repeat(paint.source_face_rgb, 3, axis=0), 0, 1) * 255)
+    np.testing.assert_array_equal(scene.face_colors.array, expected)
+    ins.pattern_size = 0.1
+    assert not np.array_equal(scene.face_colors.array, expected)  # a new pattern was sent
+    with pytest.raises(TraitError, match="pattern_size must be a positive number"):
+        ins.pattern_size = 0
+    assert ins.pattern_size == 0.1
+    ins.view = "indicators"
+    assert scene.mesh.visible and not scene.faceted.visible
+    # the page carries the texture state with one colour per face
+    data = json.loads(re.search(r'id="data">(.*?)</script>', ins.page(2)).group(1))
+    texture = next(s for s in data["states"] if s["label"] == "texture")
+    assert len(base64.b64decode(texture["face_colors"]["source"])) == 3 * d.source.faces.shape[0]

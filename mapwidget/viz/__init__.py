@@ -9,13 +9,14 @@ from .deps import require
 from .export import save_ply, to_polyscope
 from .html import save_html
 from .rendering import renderers
-from .static import plot_analysis, plot_diagnosis, plot_error_curves, plot_shapes
+from .static import plot_analysis, plot_diagnosis, plot_error_curves, plot_shapes, plot_texture
 
 __all__ = [
     "plot_analysis",
     "plot_shapes",
     "plot_error_curves",
     "plot_diagnosis",
+    "plot_texture",
     "save_ply",
     "save_html",
     "renderers",

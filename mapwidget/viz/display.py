@@ -16,6 +16,8 @@ global          XYZ of ``T(x)`` as RGB                    XYZ as RGB (paper Fig.
 regions         the diagnosis regions, one colour each    their images, in the same colours
 score           the diagnosis score                      the mean score of the vertices mapped there
 error           the true geodesic error (√area)          grey
+texture         the checks of N carried through T, one   checks on N's coordinates (its view frame),
+                colour per face                          one colour per face, tinted by position
 =============== ======================================== ==========================================
 
 Both indicator functions are unit-norm, so one colour range serves both
@@ -34,7 +36,7 @@ import numpy as np
 from ..analysis import CollectionAnalysis, MapAnalysis, checked_positions
 from ..diagnosis import REGION_LEVEL, MapDiagnosis
 from ..shape import Shape
-from .camera import PairViews, checked_up, frame, pair_views, up_axis
+from .camera import PairViews, checked_up, frame, pair_views, unit_frame, up_axis
 from .colors import (
     DEFAULT_CMAP,
     REGION_PALETTE,
@@ -58,6 +60,9 @@ __all__ = [
     "score_range",
     "needs_shapes",
     "pair_frames",
+    "texture_paint",
+    "checked_pattern_size",
+    "PATTERN_SIZE",
 ]
 
 #: Grey of a shape that a view leaves uncoloured (the target in the error view).
@@ -92,10 +97,19 @@ class Paint:
     source_label: str = ""
     target_label: str = ""
     bar_label: str = ""
+    source_face_rgb: np.ndarray | None = None
+    target_face_rgb: np.ndarray | None = None
 
     def colors(self) -> tuple[np.ndarray, np.ndarray]:
         """``(source_rgb, target_rgb)``, (n, 3) float32 in [0, 1]."""
         return self._rgb(self.source, self.source_rgb), self._rgb(self.target, self.target_rgb)
+
+    @property
+    def faceted(self) -> bool:
+        """True when the paint is per face (a pattern whose edges must stay sharp):
+        views that can draw one colour per face use :attr:`source_face_rgb` and
+        :attr:`target_face_rgb`; the others fall back to :meth:`colors`."""
+        return self.source_face_rgb is not None and self.target_face_rgb is not None
 
     def _rgb(self, values, rgb):
         if rgb is not None:
@@ -278,3 +292,67 @@ def pair_frames(source: Shape, target: Shape, t=None, *, up=None, anchor: str = 
         return PairViews(frame(first_up), frame(up_axis(target)), up=first_up, turned=False)
     first_up = up_axis(target) if up is None else checked_up(up)
     return PairViews(frame(up_axis(source)), frame(first_up), up=first_up, turned=False)
+
+
+#: Edge of a texture check, as a fraction of the target's bounding radius (about
+#: ten checks across a shape: they read on the demo and on 5k-vertex TOSCA meshes).
+PATTERN_SIZE = 0.2
+
+
+def checked_pattern_size(size) -> float:
+    """``size`` as a positive float, or one line saying what it must be."""
+    try:
+        value = float(size)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"pattern_size must be a positive number (a fraction of the shape's radius), got {size!r}"
+        ) from None
+    if not np.isfinite(value) or value <= 0:
+        raise ValueError(f"pattern_size must be a positive number (a fraction of the shape's radius), got {size!r}")
+    return value
+
+
+def _pattern(points, size):
+    """Checks of edge ``size`` on points in a unit frame, tinted by position (XYZ as RGB):
+    stretch, tears and mirror images show in the checks, which part is which in the hue."""
+    cells = np.floor(points / size).astype(np.int64).sum(axis=1) % 2
+    tint = 0.25 + 0.75 * (points - points.min(0)) / np.maximum(np.ptp(points, axis=0), 1e-12)
+    return (tint * np.where(cells == 1, 1.0, 0.45)[:, None]).astype(np.float32)
+
+
+def texture_paint(source: Shape, target: Shape, t, target_frame, *, pattern_size: float = PATTERN_SIZE) -> Paint:
+    """A checkerboard on the target carried to the source through the map (the texture-transfer view).
+
+    The checks lie on the target's own coordinates in its view frame
+    (``target_frame``, from :func:`pair_frames`), so they are upright on
+    screen. Each target face takes the check of its centroid; each source face
+    the check of the mean of its corners' images ``T(x)``: one colour per face
+    keeps the checks sharp where per-vertex colours would blur them.
+
+    Parameters
+    ----------
+    source, target : Shape
+    t : (n_source,) int array
+        The map source -> target.
+    target_frame : (3, 3) array or str
+        The target's view frame (or up axis).
+    pattern_size : float
+        Edge of a check as a fraction of the target's bounding radius
+        (:data:`PATTERN_SIZE`).
+    """
+    size = checked_pattern_size(pattern_size)
+    p = unit_frame(target.vertices, target_frame).astype(np.float64)
+    t = np.asarray(t)
+    target_faces = _pattern(p[target.faces].mean(axis=1), size)
+    source_faces = _pattern(p[t[source.faces]].mean(axis=1), size)
+    return Paint(
+        None,
+        None,
+        _pattern(p[t], size),
+        _pattern(p, size),
+        source_label="the checks carried through T",
+        target_label="checks on N",
+        bar_label=f"texture transfer: checks of {size:g} × the target's radius on N, pulled back to M",
+        source_face_rgb=source_faces,
+        target_face_rgb=target_faces,
+    )

@@ -26,6 +26,7 @@ import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
+from typing import Any
 
 import numpy as np
 
@@ -35,7 +36,15 @@ from ..shape import Shape
 from .camera import unit_frame
 from .colors import DEFAULT_CMAP
 from .deps import require
-from .display import Paint, global_paint, indicator_paint, indicator_position, needs_shapes, pair_frames
+from .display import (
+    Paint,
+    global_paint,
+    indicator_paint,
+    indicator_position,
+    needs_shapes,
+    pair_frames,
+    texture_paint,
+)
 
 __all__ = [
     "save_html",
@@ -85,6 +94,9 @@ class State:
     bar_label : str
     selected : int or None
         The singular value to mark (0-based), if any.
+    face_colors : mapping of pane id to (n_faces, 3) RGB, or None
+        One colour per face (a pattern with sharp edges), drawn instead of
+        ``colors`` on a mesh with corners of its own.
     """
 
     label: str
@@ -94,6 +106,7 @@ class State:
     bar: tuple[str, float, float] | None = None
     bar_label: str = ""
     selected: int | None = None
+    face_colors: Mapping[str, np.ndarray] | None = None
 
 
 def _b64(array, dtype):
@@ -126,6 +139,7 @@ def paint_state(paint: Paint, panes: Mapping[str, str], label: str, group: str, 
     ``"source"`` and ``"target"`` sides of the paint to pane ids."""
     src, tgt = paint.colors()
     sides = {"source": (src, paint.source_label), "target": (tgt, paint.target_label)}
+    faces: dict[str, Any] = {"source": paint.source_face_rgb, "target": paint.target_face_rgb}
     bar = None if paint.range is None or paint.cmap is None else (paint.cmap, *paint.range)
     return State(
         label,
@@ -135,6 +149,7 @@ def paint_state(paint: Paint, panes: Mapping[str, str], label: str, group: str, 
         bar,
         paint.bar_label,
         selected,
+        {pid: faces[side] for side, pid in panes.items()} if paint.faceted else None,
     )
 
 
@@ -188,6 +203,9 @@ def document(
                 "label": s.label,
                 "group": s.group,
                 "colors": {pid: _b64(np.rint(np.clip(rgb, 0, 1) * 255), "u1") for pid, rgb in s.colors.items()},
+                "face_colors": None
+                if s.face_colors is None
+                else {pid: _b64(np.rint(np.clip(rgb, 0, 1) * 255), "u1") for pid, rgb in s.face_colors.items()},
                 "labels": dict(s.labels),
                 "bar": None if s.bar is None else {"cmap": s.bar[0], "lo": float(s.bar[1]), "hi": float(s.bar[2])},
                 "bar_label": s.bar_label,
@@ -229,6 +247,14 @@ def page(
             global_paint(analysis),
             {"source": "source", "target": "target"},
             "global view (XYZ colour transfer)",
+            "views",
+        )
+    )
+    states.append(
+        paint_state(
+            texture_paint(source, target, analysis.map, frames[1]),
+            {"source": "source", "target": "target"},
+            "texture",
             "views",
         )
     )
@@ -361,11 +387,12 @@ _VIEWER = r"""
     geometry.setAttribute("color", colors);
     geometry.setIndex(new THREE.BufferAttribute(decode(pane.index, Uint32Array), 1));
     const material = new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide });
-    scene.add(new THREE.Mesh(geometry, material));
+    const mesh = new THREE.Mesh(geometry, material);
+    scene.add(mesh);
     scene.add(new THREE.HemisphereLight(0xffffff, 0x1a1a1a, 2.8));
     scene.add(new THREE.AmbientLight(0xffffff, 0.45));
     const camera = new THREE.PerspectiveCamera(FOV, W / H, 0.01, 100);
-    views[pane.id] = { renderer, scene, camera, colors, box, label, pane };
+    views[pane.id] = { renderer, scene, camera, colors, box, label, pane, mesh, material, faceted: null };
     let drag = null;
     canvas.addEventListener("pointerdown", (e) => { drag = [e.clientX, e.clientY]; canvas.setPointerCapture(e.pointerId); });
     canvas.addEventListener("pointerup", () => { drag = null; });
@@ -443,8 +470,23 @@ _VIEWER = r"""
       const visible = id in st.colors;
       v.box.style.display = visible ? "" : "none";
       if (!visible) continue;
-      v.colors.array.set(decode(st.colors[id], Uint8Array));
-      v.colors.needsUpdate = true;
+      const faces = st.face_colors && st.face_colors[id];
+      if (faces) {
+        // one colour per face: a copy of the mesh with corners of its own, made on first use
+        if (!v.faceted) {
+          v.faceted = new THREE.Mesh(v.mesh.geometry.toNonIndexed(), v.material);
+          v.scene.add(v.faceted);
+        }
+        const rgb = decode(faces, Uint8Array), corner = v.faceted.geometry.getAttribute("color");
+        for (let f = 0; f < rgb.length / 3; f++)
+          for (let c = 0; c < 3; c++) for (let j = 0; j < 3; j++) corner.array[9 * f + 3 * c + j] = rgb[3 * f + j];
+        corner.needsUpdate = true;
+      } else {
+        v.colors.array.set(decode(st.colors[id], Uint8Array));
+        v.colors.needsUpdate = true;
+      }
+      v.mesh.visible = !faces;
+      if (v.faceted) v.faceted.visible = !!faces;
       const what = st.labels[id] ? " — " + st.labels[id] : "";
       v.label.textContent = v.pane.title + ": " + v.pane.name + what;
     }

@@ -25,12 +25,12 @@ import numpy as np
 from ..analysis import OPERATORS
 from ..io import load_map, load_shape
 from .colors import DEFAULT_CMAP, POINT_PALETTE, REGION_PALETTE
-from .display import Paint, error_paint, global_paint, regions_paint, score_paint
+from .display import Paint, global_paint
 from .html import DEFAULT_FUNCTIONS, Pane, document, indicator_states, paint_state, write_page
 from .model import MapModel
 from .plot import SingularValuePlot
 from .scene import ShapeView
-from .static import plot_analysis, plot_diagnosis, plot_shapes, sv_title
+from .static import plot_analysis, plot_diagnosis, plot_shapes, plot_texture, sv_title
 from .widget import CMAPS, ColorBar, Inspector, plot_layout
 
 __all__ = ["MapInspector", "PairScene"]
@@ -108,7 +108,10 @@ class PairScene:
             self.source_view.set_points(m.landmarks, colours)
             images = m.image_of(m.landmarks)
             self.target_view.set_points([] if images is None else images, colours)
-        if paint is not None:
+        if paint is not None and paint.faceted:
+            self.source_view.set_face_colors(paint.source_face_rgb)
+            self.target_view.set_face_colors(paint.target_face_rgb)
+        elif paint is not None:
             src_rgb, tgt_rgb = paint.colors()
             self.source_view.set_colors(src_rgb)
             self.target_view.set_colors(tgt_rgb)
@@ -198,6 +201,8 @@ class MapInspector(MapModel, Inspector, w.VBox):
                          points to their images by lines
     ``wireframe``        True: the mesh edges over the surfaces
     ``view``             one of :attr:`views` (below)
+    ``pattern_size``     > 0: edge of a texture check, a fraction of the target's
+                         radius (default 0.2)
     ==================== =========================================================
 
     The views (what each paints: :mod:`mapwidget.viz.display`):
@@ -208,6 +213,8 @@ class MapInspector(MapModel, Inspector, w.VBox):
                    images on N in the same colours, a readout per region
     ``score``      the diagnosis score on M; on N the mean score of the
                    source vertices mapped to each vertex
+    ``texture``    checks on N (its coordinates, tinted by position)
+                   carried to M through the map, one colour per face
     ``error``      with ``t_true``: the true geodesic error on M (√area),
                    each vertex showing its nearest known vertex's error
     ============== =====================================================
@@ -266,7 +273,10 @@ class MapInspector(MapModel, Inspector, w.VBox):
         )
         self.measure_menu = w.Dropdown(options=list(self.measures), value=self.measure, description="measure")
         self.operator_menu = w.Dropdown(options=list(OPERATORS), value=a.operator, description="operator")
-        self.view_buttons = w.ToggleButtons(options=list(self.views), description="view")
+        # four or five views in one row beside the controls
+        self.view_buttons = w.ToggleButtons(
+            options=list(self.views), description="view", style={"button_width": "84px"}
+        )
         self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
         # "initial": the description is as wide as its text (the default width cut it off)
         wide = {"description_width": "initial"}
@@ -443,12 +453,7 @@ class MapInspector(MapModel, Inspector, w.VBox):
         if a.map is not None:
             views["global"] = paint_state(global_paint(a), sides, "global view (XYZ colour transfer)", "views")
         for view in self.views[1:]:
-            if view == "error":
-                assert self._truth_error is not None  # the "error" view exists only with a truth
-                paint = error_paint(self._truth_error, self.target.n_vertices, self._truth_known)
-            else:
-                paint = regions_paint(self.diagnosed()) if view == "regions" else score_paint(self.diagnosed())
-            views[view] = paint_state(paint, sides, view, "views")
+            views[view] = paint_state(self.paint(view), sides, view, "views")
         shown = "global" if self.view == "indicators" and self.global_view else self.view
         if shown in views:
             start = len(states) + list(views).index(shown)
@@ -474,6 +479,8 @@ class MapInspector(MapModel, Inspector, w.VBox):
         kwargs.pop("dpi", None)
         if self.view in ("regions", "score"):
             return plot_diagnosis(self.diagnosed(), up=self.up, **kwargs)
+        if self.view == "texture":
+            return plot_texture(self.analysis, pattern_size=self.pattern_size, up=self.up, **kwargs)
         if self.view == "error":
             paint = self.paint()
             return plot_shapes(

@@ -31,7 +31,9 @@ from ..nearest import nearest_neighbors
 from ..spec import SpectralSpec
 from .colors import DEFAULT_CMAP, checked_range
 from .display import (
+    PATTERN_SIZE,
     Paint,
+    checked_pattern_size,
     error_paint,
     global_paint,
     indicator_paint,
@@ -39,12 +41,13 @@ from .display import (
     pair_frames,
     regions_paint,
     score_paint,
+    texture_paint,
 )
 
 __all__ = ["Model", "ColourState", "SelectionState", "MapModel", "one_of", "VIEWS"]
 
 #: Every view an inspector of one map can show (see :mod:`mapwidget.viz.display`).
-VIEWS = ("indicators", "regions", "score", "error")
+VIEWS = ("indicators", "regions", "score", "texture", "error")
 
 
 def one_of(name, value, allowed):
@@ -212,6 +215,7 @@ class MapModel(SelectionState):
     lines = Bool(False).tag(sync=True)
     wireframe = Bool(False).tag(sync=True)
     view = Unicode("indicators").tag(sync=True)
+    pattern_size = FloatTrait(PATTERN_SIZE, help="edge of a texture check (fraction of the radius)").tag(sync=True)
 
     #: The state traits, in the order the inspector lists them.
     STATE = (
@@ -229,9 +233,12 @@ class MapModel(SelectionState):
         "lines",
         "wireframe",
         "view",
+        "pattern_size",
     )
     #: What the colours depend on; the singular-value plot; the readout.
-    COLOURS = frozenset({"index", "end", "k", "measure", "operator", "cmap", "color_range", "global_view", "view"})
+    COLOURS = frozenset(
+        {"index", "end", "k", "measure", "operator", "cmap", "color_range", "global_view", "view", "pattern_size"}
+    )
     PLOT = frozenset({"index", "end", "k", "measure", "operator", "view"})
     READOUT = COLOURS | {"selected_vertex"}
 
@@ -302,7 +309,7 @@ class MapModel(SelectionState):
         if full.map is None:  # a functional map given as a matrix: no point map to diagnose or transfer
             self.views: tuple[str, ...] = ("indicators",)
         else:
-            self.views = ("indicators", "regions", "score") + (("error",) if t_true is not None else ())
+            self.views = ("indicators", "regions", "score", "texture") + (("error",) if t_true is not None else ())
         self.analysis = self._at(full, min(k, full.max_k))
         # the view frames of both shapes: the target turned into the source's frame by the map
         self.frames = pair_frames(self.source, self.target, full.map, up=up)
@@ -378,6 +385,13 @@ class MapModel(SelectionState):
     def _valid_vertex(self, proposal):
         return _checked_vertex("selected_vertex", proposal["value"], self.source.n_vertices)
 
+    @validate("pattern_size")
+    def _valid_pattern_size(self, proposal):
+        try:
+            return checked_pattern_size(proposal["value"])
+        except ValueError as exc:
+            raise TraitError(str(exc)) from None
+
     @validate("landmarks")
     def _valid_landmarks(self, proposal):
         n = self.source.n_vertices
@@ -415,13 +429,18 @@ class MapModel(SelectionState):
                 self.diagnosis = pair.diagnose()
         return self.diagnosis
 
-    def paint(self) -> Paint:
-        """What the current view paints on both shapes (:mod:`mapwidget.viz.display`)."""
-        if self.view == "regions":
+    def paint(self, view: str | None = None) -> Paint:
+        """What ``view`` (default the current one) paints on both shapes (:mod:`mapwidget.viz.display`)."""
+        view = self.view if view is None else view
+        if view == "regions":
             return regions_paint(self.diagnosed())
-        if self.view == "score":
+        if view == "score":
             return score_paint(self.diagnosed())
-        if self.view == "error":
+        if view == "texture":
+            return texture_paint(
+                self.source, self.target, self.analysis.map, self.frames[1], pattern_size=self.pattern_size
+            )
+        if view == "error":
             assert self._truth_error is not None  # the view exists only with a ground truth
             return error_paint(self._truth_error, self.target.n_vertices, self._truth_known)
         if self.global_view:

@@ -71,6 +71,7 @@ class ShapeView:
         )
         material = p3.MeshLambertMaterial(vertexColors="VertexColors", side="DoubleSide")
         self.mesh = p3.Mesh(geometry=geometry, material=material)
+        self.faceted = None  # the per-face mesh of set_face_colors, made on first use
         self.marker = p3.Mesh(
             geometry=p3.SphereBufferGeometry(radius=0.035, widthSegments=12, heightSegments=8),
             material=p3.MeshLambertMaterial(color="#111111"),
@@ -135,6 +136,39 @@ class ShapeView:
         if rgb.shape != (self.shape.n_vertices, 3):
             raise ValueError(f"colours must have shape ({self.shape.n_vertices}, 3), got {rgb.shape}")
         self.colors.array = np.ascontiguousarray(np.rint(np.clip(rgb, 0.0, 1.0) * 255.0), dtype=np.uint8)
+        if self.faceted is not None:
+            self.faceted.visible, self.mesh.visible = False, True
+
+    def set_face_colors(self, rgb):
+        """Show one colour per face, (n_faces, 3) floats in [0, 1] (a pattern with sharp edges).
+
+        A second mesh with three corners of its own per face carries them (sent
+        once, on first use); :meth:`set_colors` shows the shared-vertex mesh again.
+        Picking works on the shared-vertex mesh only.
+        """
+        import pythreejs as p3
+
+        rgb = np.asarray(rgb)
+        n_faces = self.shape.faces.shape[0]
+        if rgb.shape != (n_faces, 3):
+            raise ValueError(f"face colours must have shape ({n_faces}, 3), got {rgb.shape}")
+        corners = np.ascontiguousarray(np.repeat(np.rint(np.clip(rgb, 0.0, 1.0) * 255.0), 3, axis=0), dtype=np.uint8)
+        if self.faceted is None:
+            f = self.shape.faces.ravel()
+            normals = vertex_normals(self.positions, self.shape.faces).astype(np.float32)
+            self.face_colors = p3.BufferAttribute(array=corners, normalized=True)
+            geometry = p3.BufferGeometry(
+                attributes={
+                    "position": p3.BufferAttribute(array=np.ascontiguousarray(self.positions[f]), normalized=False),
+                    "normal": p3.BufferAttribute(array=np.ascontiguousarray(normals[f]), normalized=False),
+                    "color": self.face_colors,
+                }
+            )
+            self.faceted = p3.Mesh(geometry=geometry, material=self.mesh.material, visible=False)
+            self.scene.children = (*self.scene.children, self.faceted)
+        else:
+            self.face_colors.array = corners
+        self.faceted.visible, self.mesh.visible = True, False
 
     @staticmethod
     def _point_geometry(positions, rgb):

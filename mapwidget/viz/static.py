@@ -24,7 +24,18 @@ from ..shape import Shape
 from .camera import checked_up, frame, up_axis, upright, visible
 from .colors import DEFAULT_CMAP, POINT_PALETTE, REGION_PALETTE, SCORE_CMAP, checked_range, shared_range, to_rgb
 from .deps import require
-from .display import indicator_paint, indicator_position, pair_frames, regions_paint, score_paint, score_range
+from .display import (
+    PATTERN_SIZE,
+    checked_pattern_size,
+    indicator_paint,
+    indicator_position,
+    needs_shapes,
+    pair_frames,
+    regions_paint,
+    score_paint,
+    score_range,
+    texture_paint,
+)
 
 if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
     from matplotlib.axes import Axes
@@ -40,6 +51,7 @@ __all__ = [
     "join_points",
     "facing_azimuth",
     "plot_diagnosis",
+    "plot_texture",
     "score_range",
 ]
 
@@ -144,6 +156,7 @@ def draw_shape(
     up="+y",
     points=None,
     point_colors=None,
+    face_colors=None,
 ):
     """Draw a shape on a 3D axes, coloured by per-vertex ``values``.
 
@@ -153,7 +166,8 @@ def draw_shape(
     categories such as regions); ``values`` is then ignored. ``azim`` None
     turns the strongest values towards the viewer (:func:`facing_azimuth`).
     ``points`` (vertex indices) are marked in ``point_colors`` (default
-    :data:`mapwidget.viz.colors.POINT_PALETTE`).
+    :data:`mapwidget.viz.colors.POINT_PALETTE`). ``face_colors``, an
+    ``(n_faces, 3)`` RGB array, paints one colour per face (a pattern's sharp edges).
 
     Returns
     -------
@@ -165,7 +179,9 @@ def draw_shape(
 
     v = _plot_coordinates(shape.vertices, up)
     f = shape.faces
-    if colors is None:
+    if face_colors is not None:
+        rgb = np.asarray(face_colors, dtype=float)
+    elif colors is None:
         rgb = to_rgb(np.asarray(values)[f].mean(1), vmin, vmax, cmap)
     else:
         rgb = np.asarray(colors, dtype=float)[f].mean(1)
@@ -178,7 +194,7 @@ def draw_shape(
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
     if azim is None:
-        azim = facing_azimuth(v, None if colors is not None else values, f, elev)
+        azim = facing_azimuth(v, None if colors is not None or face_colors is not None else values, f, elev)
     ax.view_init(elev=elev, azim=azim)
     ax.set_axis_off()
     # Fill the panel: enlarge up to ``zoom``, but never so far that the shape,
@@ -564,6 +580,60 @@ def plot_error_curves(
 def truth_errors(diagnosis, t_true, mask):
     """Ground-truth error (√area) of the diagnosed map and the vertices it belongs to."""
     return geodesic_error(diagnosis.target, diagnosis.map, t_true, mask=mask, units="sqrt_area")
+
+
+def plot_texture(
+    analysis: MapAnalysis,
+    *,
+    pattern_size: float = PATTERN_SIZE,
+    elev: float = 20,
+    azim: float | None = None,
+    up: str | None = None,
+    figsize: tuple[float, float] = (8, 4.2),
+    path: str | os.PathLike | None = None,
+    dpi: int = 110,
+) -> Figure:
+    """Texture transfer: checks on the target carried to the source through the map.
+
+    Stretch shows as long checks, shrink as small ones, tears as broken rows
+    and a mirror image as the hue running the wrong way (see
+    :func:`mapwidget.viz.display.texture_paint`). Both shapes are seen from
+    one side, the target turned into the source's frame by the map.
+
+    Parameters
+    ----------
+    analysis : MapAnalysis
+        With its shapes and point map (from :func:`mapwidget.analyze_map`).
+    pattern_size : float
+        Edge of a check, a fraction of the target's radius (> 0).
+    elev, azim, up
+        The camera, as in :func:`plot_analysis` (``azim`` default: the front).
+    path : str, optional
+        Save the figure there.
+    """
+    plt = require("matplotlib.pyplot", "a static figure")
+    checked_pattern_size(pattern_size)
+    source, target = needs_shapes(analysis, "plot_texture")
+    if analysis.map is None:
+        raise ValueError("plot_texture carries a pattern through the point map; this analysis has none (analyze_map)")
+    views = pair_frames(source, target, analysis.map, up=up)
+    paint = texture_paint(source, target, analysis.map, views[1], pattern_size=pattern_size)
+    side = DEFAULT_AZIM if azim is None else azim
+    fig = plt.figure(figsize=figsize)
+    fig.subplots_adjust(left=0, right=1, top=0.8, bottom=0.02, wspace=0.0)
+    for i, (shape, faces, title) in enumerate(
+        (
+            (source, paint.source_face_rgb, _named("source M", source) + f"\n{paint.source_label}"),
+            (target, paint.target_face_rgb, _named("target N", target) + f"\n{paint.target_label}"),
+        )
+    ):
+        ax = fig.add_subplot(1, 2, i + 1, projection="3d")
+        draw_shape(ax, shape, None, 0, 1, elev=elev, azim=side, zoom=1.7, up=views[i], face_colors=faces)
+        ax.set_title(_plain(title), fontsize=10)
+    fig.suptitle(_plain(paint.bar_label + (f"\n{views.note}" if views.note else "")), fontsize=9)
+    if path is not None:
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    return fig
 
 
 def plot_diagnosis(
