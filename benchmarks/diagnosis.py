@@ -11,6 +11,13 @@ landmarks is computed:
   and bottom-3 shrink functions at k = 30 (the baseline of the issue);
 - ``area``: naive area distortion |log(μ_M(x) / μ_N(T(x)))| (Voronoi areas).
 
+The problem regions are then held against what they summarise: at the
+landmarks, the share of wrong ones (> 5 % √area) inside the regions against the
+share among as many top-scored vertices (the same area of the source, taken
+without regions) and against chance (all landmarks), per method (WKS, BIM,
+BCICP), as medians over maps with a 95 % bootstrap interval over maps (2000
+resamples, seed 0).
+
 Then the orientation verdict on every map, on the mirrored ground truths
 (``.sym.vts``) and on the ground truths themselves; the score with the reverse
 map where both directions exist; and the cost of ``diagnose_map`` against
@@ -81,6 +88,24 @@ def naive_area(source, target, t):
     return np.abs(np.log(mw.area_distortion(source.voronoi_mass, target.voronoi_mass, t)))
 
 
+def top_scored(score, n):
+    """The ``n`` source vertices with the highest score (ties by vertex order)."""
+    order = np.argsort(-score, kind="stable")
+    chosen = np.zeros(score.size, dtype=bool)
+    chosen[order[:n]] = True
+    return chosen
+
+
+def bootstrap_median(values, resamples=2000, seed=0):
+    """(median, low, high): the median over maps with a 95 % bootstrap interval over maps."""
+    v = np.asarray([x for x in values if np.isfinite(x)])
+    if v.size == 0:
+        return float("nan"), float("nan"), float("nan")
+    rng = np.random.default_rng(seed)
+    medians = np.median(v[rng.integers(0, v.size, (resamples, v.size))], axis=1)
+    return float(np.median(v)), float(np.quantile(medians, 0.025)), float(np.quantile(medians, 0.975))
+
+
 def auc_row(scores, va, err):
     row = {}
     for level in (0.05, 0.10):
@@ -124,12 +149,16 @@ def main():
         row = {"kind": kind, "group": group, "map": f"{a}->{b}", "mean_error": err.mean(), **auc_row(scores, va, err)}
         inside = d.region_labels[va] >= 0
         wrong = err > 0.05
+        # the same number of source vertices, taken by score alone
+        top = top_scored(d.score, int((d.region_labels >= 0).sum()))[va]
         row.update(
             orientation=d.orientation,
             flipped=d.flipped,
             problem_area=d.problem_area,
             wrong_inside=wrong[inside].mean() if inside.any() else float("nan"),
             wrong_outside=wrong[~inside].mean() if (~inside).any() else float("nan"),
+            wrong_top=wrong[top].mean() if top.any() else float("nan"),
+            wrong_all=wrong.mean(),
         )
         rows.append(row)
         print(
@@ -156,6 +185,28 @@ def main():
             f"  {group:18s}: area {np.median([r['problem_area'] for r in g]):.3f}, wrong inside "
             f"{np.nanmedian([r['wrong_inside'] for r in g]):.3f}, outside {np.nanmedian([r['wrong_outside'] for r in g]):.3f}"
         )
+
+    print(
+        "\nregions against top-scored points (landmarks > 5 % off: share inside the regions / among as many"
+        "\ntop-scored vertices / among all landmarks; median over maps [95 % bootstrap interval over maps])"
+    )
+    for kind in ("wks_direct", "bim", "bcicp"):
+        for group in ("locally imperfect", "globally wrong") if kind != "wks_direct" else ("wks_direct",):
+            g = [r for r in rows if r["kind"] == kind and r["group"] == group]
+            if not g:
+                continue
+            cells = []
+            for key in ("wrong_inside", "wrong_top", "wrong_all"):
+                m, lo, hi = bootstrap_median([r[key] for r in g])
+                cells.append(f"{m:.3f} [{lo:.3f}, {hi:.3f}]")
+            lift = [
+                r["wrong_inside"] / r["wrong_top"] for r in g if r["wrong_top"] > 0 and np.isfinite(r["wrong_inside"])
+            ]
+            beat = sum(r["wrong_inside"] > r["wrong_top"] for r in g if np.isfinite(r["wrong_inside"]))
+            print(
+                f"  {kind:10s} {group:18s} ({len(g):2d} maps): regions {cells[0]}, top-scored {cells[1]}, "
+                f"all {cells[2]}; regions above top-scored on {beat}, median ratio {np.median(lift):.2f}"
+            )
 
     print(
         "\norientation: real maps flagged as flipped:",

@@ -221,7 +221,7 @@ def test_diagnosis_views(demo):
     d, _ = demo
     truth = np.arange(d.source.n_vertices)
     ins = mw.MapInspector(d.source, d.target, d.map, k=20, k_max=40, t_true=truth)
-    assert list(ins.view_buttons.options) == ["indicators", "regions", "score", "error"] == list(ins.views)
+    assert list(ins.view_buttons.options) == ["indicators", "regions", "score", "texture", "error"] == list(ins.views)
     ins.view = "regions"
     assert ins.status.value == ""
     diag = ins.diagnosis
