@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 
 import mapwidget as mw
-from mapwidget.diagnosis import diagnose_map
+from mapwidget import diagnose_map
 from mapwidget.metrics import detection_auc, errors_at
 
 HERE = Path(__file__).resolve().parent

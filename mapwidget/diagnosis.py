@@ -343,7 +343,11 @@ class MapDiagnosis:
         Each signal in its own units (see :mod:`mapwidget.diagnosis`).
     regions : list of Region
         Sorted by area fraction × mean score, the most important first (not
-        necessarily the largest: :attr:`summary` names the largest area).
+        necessarily the largest: :attr:`summary` names the largest area). A
+        summary of where the score is high, in connected pieces with their
+        images: on the shared real maps they hold no more wrong points than
+        as many top-scored vertices (``benchmarks/diagnosis.py``); to pick the
+        points most likely wrong, rank by :attr:`score`.
     orientation : float
         Fraction of source triangles whose image is reversed.
     flipped : bool

@@ -43,3 +43,23 @@ def test_api_reference_builds_without_warnings(tmp_path):
         where = f"{getattr(mapwidget, name).__module__}.{name}"
         assert f'id="{where}"' in api, f"{where} is missing from the API reference"
     assert "Parameters" in api and "Returns" in api
+
+
+def test_scripts_and_benchmarks_import_only_names_that_exist():
+    """A restructuring that moves a name must move its users too: every `from mapwidget... import x`
+    in benchmarks/ and scripts/ names something that module has (benchmarks/diagnosis.py imported
+    diagnose_map from its old module after the core moved it)."""
+    import ast
+    import importlib
+
+    missing = []
+    for path in sorted([*ROOT.glob("benchmarks/*.py"), *ROOT.glob("scripts/*.py")]):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] == "mapwidget":
+                module = importlib.import_module(node.module)
+                missing += [f"{path.name}: {node.module}.{a.name}" for a in node.names if not hasattr(module, a.name)]
+            elif isinstance(node, ast.Import):
+                for a in node.names:
+                    if a.name.split(".")[0] == "mapwidget":
+                        importlib.import_module(a.name)
+    assert not missing, missing
