@@ -42,3 +42,21 @@ def pytest_collection_modifyitems(config, items):
                     reason=f"{path.name} needs $MAPWIDGET_DATA for its checked outputs; its demo fallback runs in tests/test_notebooks.py"
                 )
             )
+
+
+def pytest_runtest_setup(item):
+    """Under pytest-xdist, the notebooks' kernels keep their bases in the session's cache.
+
+    The browser tests' kernels use that folder too (tests/helpers.py::session_cache:
+    the parent of the worker's ``popen-<worker>`` folder), so a notebook's bases are
+    solved once per BLAS setting of a run, not once per kernel. This hook runs before
+    nbval starts a notebook's kernel (when its first cell is set up), and the kernel
+    inherits the variable. Without xdist (the two-thread pass of scripts/test.sh)
+    the private cache set above stays: that pass solves every basis again.
+    """
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    if not worker:
+        return
+    base = item.config._tmp_path_factory.getbasetemp()
+    if base.name == f"popen-{worker}":
+        os.environ["MAPWIDGET_CACHE"] = str(base.parent / "cache")

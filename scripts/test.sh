@@ -22,8 +22,9 @@ fi
 # per front end, each notebook's cells on one worker (tests/conftest.py groups
 # them). The slowest tests are listed at the end of each run.
 # A checked output that depends on the BLAS thread count must fail here, not on
-# someone else's machine: the notebooks run under both settings, each with a
-# fresh basis cache (so the eigenproblems are solved under each). The run on two
+# someone else's machine: the notebooks run under both settings, each setting with
+# a basis cache of its own (so the eigenproblems are solved under each; in the
+# first run the notebook checks and the browser runs share one, all on one thread). The run on two
 # workers has one BLAS thread each (two workers with two threads each on two
 # cores made every test 2-3 times slower); the notebooks then run again alone,
 # with two threads.
