@@ -169,6 +169,21 @@ CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
 
 #: True once the current notebook's kernel is idle (JupyterLab and Notebook 7 with
 #: ``--expose-app-in-browser``).
+#: Share of non-background pixels and a hash of one WebGL canvas (by id), drawn into a
+#: 2-D canvas to read it: for pages evaluated with Playwright (the HTML viewer, in or out of an iframe).
+PIXELS = """(id) => {
+  const c = document.getElementById(id), t = document.createElement("canvas");
+  t.width = c.width; t.height = c.height;
+  const g = t.getContext("2d"); g.drawImage(c, 0, 0);
+  const d = g.getImageData(0, 0, t.width, t.height).data;
+  let n = 0, h = 0;
+  for (let i = 0; i < d.length; i += 4) {
+    if (Math.abs(d[i] - 233) + Math.abs(d[i + 1] - 235) + Math.abs(d[i + 2] - 239) > 30) n++;
+    h = (h * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) >>> 0;
+  }
+  return [n / (d.length / 4), h];
+}"""
+
 KERNEL_IDLE_JS = """() => {
     const app = window.jupyterapp;
     if (!app) return false;

@@ -12,7 +12,15 @@ import os
 import nbformat
 import pytest
 
-from helpers import KERNEL_IDLE_JS, launch_chromium, require_chromium, session_cache, start_jupyter, stop_jupyter
+from helpers import (
+    KERNEL_IDLE_JS,
+    PIXELS,
+    launch_chromium,
+    require_chromium,
+    session_cache,
+    start_jupyter,
+    stop_jupyter,
+)
 
 pytestmark = pytest.mark.ui
 
@@ -27,19 +35,6 @@ source = mw.Shape(d.source.vertices, d.source.faces, name={PAYLOAD!r})
 print("renderer:", mw.renderers.default)
 mw.MapInspector(source, d.target, d.map, k=10, k_max=20)
 """
-# share of non-background pixels and a hash of one canvas, read in the iframe
-PIXELS = """(id) => {
-  const c = document.getElementById(id), t = document.createElement("canvas");
-  t.width = c.width; t.height = c.height;
-  const g = t.getContext("2d"); g.drawImage(c, 0, 0);
-  const d = g.getImageData(0, 0, t.width, t.height).data;
-  let n = 0, h = 0;
-  for (let i = 0; i < d.length; i += 4) {
-    if (Math.abs(d[i] - 233) + Math.abs(d[i + 1] - 235) + Math.abs(d[i + 2] - 239) > 30) n++;
-    h = (h * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) >>> 0;
-  }
-  return [n / (d.length / 4), h];
-}"""
 
 
 @pytest.fixture(scope="module")

@@ -11,21 +11,10 @@ import pytest
 import mapwidget as mw
 from mapwidget import datasets
 
+from helpers import PIXELS
+
 CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
 NAME = "<img src=x onerror=alert(1)>"
-# share of non-background pixels and a hash of one canvas (drawn into a 2-D canvas to read it)
-PIXELS = """(id) => {
-  const c = document.getElementById(id), t = document.createElement("canvas");
-  t.width = c.width; t.height = c.height;
-  const g = t.getContext("2d"); g.drawImage(c, 0, 0);
-  const d = g.getImageData(0, 0, t.width, t.height).data;
-  let n = 0, h = 0;
-  for (let i = 0; i < d.length; i += 4) {
-    if (Math.abs(d[i] - 233) + Math.abs(d[i + 1] - 235) + Math.abs(d[i + 2] - 239) > 30) n++;
-    h = (h * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) >>> 0;
-  }
-  return [n / (d.length / 4), h];
-}"""
 
 
 # pixels of a canvas's outermost two rows and columns that are not background: a shape cut by the frame

@@ -356,8 +356,9 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
     # anchor's axis the fit lays it on (evidence pooled in one frame, not file axes
     # pooled blindly: a y-up file beside a z-up one adds its +y to the other's +z).
     evidence = _contact(first.vertices, first.faces)
+    second_evidence = _contact(second.vertices, second.faces)
     matched = {}
-    for key, (hull, height) in _contact(second.vertices, second.faces).items():
+    for key, (hull, height) in second_evidence.items():
         laid = R @ _axis_vector(key)
         near = max(evidence, key=lambda k: float(_axis_vector(k) @ laid))
         if float(_axis_vector(near) @ laid) >= MATCH:
@@ -369,7 +370,7 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
     if first_up in matched:  # the second shape's file axis the fit lays on the anchor's up
         own = matched[first_up]
     else:
-        own = _decide(_contact(second.vertices, second.faces))
+        own = _decide(second_evidence)
     fitted_up = R.T @ up_anchor  # where the fit puts that up in the second shape's coordinates
     own_vector = _axis_vector(own)
     fitted_up /= np.linalg.norm(fitted_up)

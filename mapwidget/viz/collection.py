@@ -66,9 +66,11 @@ class CollectionModel(ColourState):
         c = self.collection
         # the target stands on its own up axis; each source is turned into its frame by its map
         self._frames: dict = {}
-        self.up = (
-            checked_up(up) if up is not None else pair_frames(c.sources[0], c.target, c.maps[0], anchor="target").up
-        )
+        if up is None:  # the first map's frames decide the target's up (and are kept: frames(0))
+            self._frames[0] = pair_frames(c.sources[0], c.target, c.maps[0], anchor="target")
+            self.up = self._frames[0].up
+        else:
+            self.up = checked_up(up)
         super().__init__(cmap=cmap)
         self._start_state()
 

@@ -95,8 +95,8 @@ def facing_azimuth(points, values, faces=None, elev=20.0, default=DEFAULT_AZIM):
     top = x >= np.percentile(x, 90)
     normals = vertex_normals(points, faces)[top]
     azims = default + np.arange(0.0, 360.0, 15.0)
-    e, a = np.radians(elev), np.radians(azims)
-    view = np.column_stack([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.full(a.size, np.sin(e))])
+    a = np.radians(azims)
+    view = view_direction(elev, azims)
     seen = (x[top, None] * np.clip(normals @ view.T, 0.0, None)).sum(0)
     seen = seen * (1.0 + 0.15 * np.cos(a - np.radians(default)))
     return float(azims[int(np.argmax(seen))] % 360.0)
@@ -234,9 +234,10 @@ def draw_shape(
 
 
 def view_direction(elev, azim):
-    """From the shape towards a matplotlib 3D camera at ``elev``, ``azim`` (degrees), in plot coordinates."""
+    """From the shape towards a matplotlib 3D camera at ``elev``, ``azim`` (degrees), in plot
+    coordinates: ``(3,)``, or ``(n, 3)`` for ``n`` azimuths."""
     e, a = np.radians(elev), np.radians(azim)
-    return np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
+    return np.stack(np.broadcast_arrays(np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)), axis=-1)
 
 
 def hidden_note(xy, what="marked points"):
@@ -378,8 +379,9 @@ def plot_analysis(
     ax_m.set_title(_plain(_named("source M", analysis.source) + f"\n{label_m}"), fontsize=10)
     ax_n.set_title(_plain(_named("target N", analysis.target) + f"\n{label_n}"), fontsize=10)
     for ax, xy in ((ax_m, xy_m), (ax_n, xy_n)):
-        if hidden_note(xy):  # inside the panel: the figure keeps its size
-            ax.text2D(0.02, 0.02, hidden_note(xy), transform=ax.transAxes, fontsize=7, color="0.3")
+        note = hidden_note(xy)
+        if note:  # inside the panel: the figure keeps its size
+            ax.text2D(0.02, 0.02, note, transform=ax.transAxes, fontsize=7, color="0.3")
     if views.note:
         fig.text(0.5, 0.99, views.note, ha="center", va="top", fontsize=8, color="tab:red")
     plot_singular_values(ax_s, analysis.singular_values, selected=index)
