@@ -206,19 +206,52 @@ def errors_at(target, images, true_images):
         Their true images.
 
     The distance rows from the true images are computed once and shared by all
-    maps, which is what makes a reconstruction curve cheap.
+    maps, which is what makes a reconstruction curve cheap. Each Dijkstra run
+    stops at a distance limit (the same distances, found sooner): a straight
+    line is never longer than a path on the mesh, so the true images, sorted by
+    how far their images lie in a straight line and taken in small batches, get
+    a limit a little beyond that; a pair the limit leaves out is measured again
+    without one.
     """
     truth = np.asarray(true_images, dtype=np.int64)
+    images = [np.asarray(image, dtype=np.int64) for image in images]
     uniq, inverse = np.unique(truth, return_inverse=True)
-    errors = np.empty((len(images), truth.size))
-    # rows of the distance matrix, in chunks to bound memory on large meshes
-    chunk = max(1, int(2e7 // target.n_vertices))
-    for start in range(0, uniq.size, chunk):
-        rows = geodesic_distances(target, uniq[start : start + chunk])
-        sel = (inverse >= start) & (inverse < start + chunk)
-        for m, image in enumerate(images):
-            errors[m, sel] = rows[inverse[sel] - start, np.asarray(image)[sel]]
+    errors = np.full((len(images), truth.size), np.inf)
+    if truth.size == 0 or not images:
+        return errors
+    reach = np.zeros(uniq.size)  # per true image, the longest straight line to one of its images
+    for image in images:
+        np.maximum.at(reach, inverse, np.linalg.norm(target.vertices[image] - target.vertices[truth], axis=1))
+    # small batches keep each limit near its sources' own need (and bound memory on large meshes)
+    batch = int(min(LIMIT_BATCH, max(1, 2e7 // target.n_vertices)))
+    slack = LIMIT_EDGES * target.mean_edge_length
+    order = np.argsort(reach, kind="stable")
+    for start in range(0, uniq.size, batch):
+        ids = order[start : start + batch]
+        _fill(errors, target, uniq, inverse, images, ids, LIMIT_FACTOR * reach[ids].max() + slack)
+    missed = np.unique(inverse[~np.isfinite(errors).all(axis=0)])
+    for start in range(0, missed.size, batch):
+        _fill(errors, target, uniq, inverse, images, missed[start : start + batch], np.inf)
     return errors
+
+
+#: Dijkstra's limit in :func:`errors_at`: this many times the batch's longest straight
+#: line, plus :data:`LIMIT_EDGES` mean edge lengths, in batches of :data:`LIMIT_BATCH`
+#: true images. They set only how fast the distances come (a pair beyond the limit is
+#: measured again without one): on TOSCA cat maps 3.7 times faster than whole rows.
+LIMIT_FACTOR = 1.5
+LIMIT_EDGES = 4.0
+LIMIT_BATCH = 128
+
+
+def _fill(errors, target, uniq, inverse, images, ids, limit):
+    """Distances from true images ``uniq[ids]`` (within ``limit``) into ``errors``."""
+    rows = dijkstra(target.graph, directed=False, indices=uniq[ids], limit=limit)
+    row_of = np.full(uniq.size, -1)
+    row_of[ids] = np.arange(ids.size)
+    sel = row_of[inverse] >= 0
+    for m, image in enumerate(images):
+        errors[m, sel] = rows[row_of[inverse[sel]], image[sel]]
 
 
 #: Error thresholds of :func:`error_curve`, in units of the target's √area: 0 to 0.25,

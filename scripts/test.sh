@@ -12,7 +12,10 @@ if [ ! -x /usr/bin/chromium ]; then
     $SUDO apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium >/dev/null
 fi
-python -m pip install -q -e ".[test]"
+# uv installs the same packages as pip (both take the newest that fit) in seconds
+# rather than the minute pip takes for JupyterLab and the rest; it comes from PyPI.
+python -m pip install -q "uv>=0.5"
+python -m uv pip install -q --python "$(command -v python)" -e ".[test]"
 threads() { OPENBLAS_NUM_THREADS=$1 OMP_NUM_THREADS=$1 MKL_NUM_THREADS=$1 "${@:2}"; }
 if [ "$#" -gt 0 ]; then
     python -m pytest "$@"

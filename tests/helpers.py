@@ -141,10 +141,21 @@ def start_jupyter(root, front_end, cache, progress=False):
 def shutdown_kernels(base):
     """Shut down every kernel of the Jupyter server at ``base`` (closing a page leaves its kernel running)."""
     import json
+    import time
+    import urllib.error
     import urllib.request
 
-    with urllib.request.urlopen(f"{base}/api/kernels", timeout=10) as reply:
-        kernels = json.load(reply)
+    for attempt in range(10):
+        try:
+            with urllib.request.urlopen(f"{base}/api/kernels", timeout=10) as reply:
+                kernels = json.load(reply)
+            break
+        except urllib.error.HTTPError as exc:
+            # jupyter_server answers 500 while it lists a kernel that is still starting
+            # ("'last_activity' trait ... expected a datetime, not the NoneType None")
+            if exc.code < 500 or attempt == 9:
+                raise
+            time.sleep(0.5)
     for kernel in kernels:
         request = urllib.request.Request(f"{base}/api/kernels/{kernel['id']}", method="DELETE")
         try:

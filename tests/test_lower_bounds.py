@@ -2,6 +2,7 @@
 numpy, scipy, trimesh, tqdm, joblib and threadpoolctl install together in a fresh virtual
 environment, and the engine tests pass there."""
 
+import sys
 from pathlib import Path
 
 try:
@@ -37,9 +38,11 @@ def lowest_versions():
 def test_engine_passes_its_tests_with_the_lowest_dependencies(tmp_path):
     py, env = fresh_venv(tmp_path / "lowest")
     pins = lowest_versions()
-    run_checked([py, "-m", "pip", "install", "-q", *pins, "pytest"], env=env)
+    # uv (a test dependency) installs what pip would, in seconds
+    install = [sys.executable, "-m", "uv", "pip", "install", "-q", "--python", str(py)]
+    run_checked([*install, *pins, "pytest"], env=env)
     # the package itself must accept them (no upgrade happens: --no-deps would hide a conflict)
-    run_checked([py, "-m", "pip", "install", "-q", str(ROOT)], env=env)
+    run_checked([*install, str(ROOT)], env=env)
     versions = run_checked(
         [py, "-c", "import numpy, scipy, trimesh; print(numpy.__version__, scipy.__version__, trimesh.__version__)"],
         env=env,

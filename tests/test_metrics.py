@@ -184,3 +184,40 @@ def test_error_curve_of_a_real_algorithm_map(data):
     assert curve.vertices.size == known.sum()
     assert 0.02 <= curve.mean_error <= 0.08
     assert 0.0 < curve.fraction[0] < curve.fraction[-1] <= 1.0 and np.all(np.diff(curve.fraction) >= 0)
+
+
+def _whole_rows(target, images, true_images):
+    rows = geodesic_distances(target, true_images)
+    cols = np.arange(len(true_images))
+    return np.stack([rows[cols, np.asarray(image)] for image in images])
+
+
+def test_errors_at_gives_the_distances_of_whole_dijkstra_rows():
+    # the distance limits change only how soon the distances come: a close map, a random
+    # one (most pairs beyond the first limit) and a disconnected target (inf) all agree
+    d = datasets.demo_pair(subdivisions=3)
+    target = d.target
+    rng = np.random.default_rng(3)
+    truth = rng.permutation(target.n_vertices)[:500]
+    close = target.graph.indices[target.graph.indptr[truth]]  # a neighbour of each true image
+    far = rng.integers(0, target.n_vertices, truth.size)
+    got = mw.metrics.errors_at(target, [truth, close, far], truth)
+    assert np.array_equal(got, _whole_rows(target, [truth, close, far], truth))
+    assert np.all(got[0] == 0) and np.all(got[1] > 0)
+    two = mw.Shape(
+        np.vstack([target.vertices, target.vertices + 10.0]),
+        np.vstack([target.faces, target.faces + target.n_vertices]),
+    )
+    n = target.n_vertices
+    pairs = np.array([0, 1, 2]), np.array([n, 1, n + 2])
+    got = mw.metrics.errors_at(two, [pairs[1]], pairs[0])
+    assert np.isinf(got[0, [0, 2]]).all() and np.isfinite(got[0, 1])
+    assert np.array_equal(got, _whole_rows(two, [pairs[1]], pairs[0]))
+
+
+def test_errors_at_on_a_real_map_matches_whole_rows(data):
+    folder = data / "tosca5k"
+    target = mw.load_shape(folder / "cat1.off")
+    t = mw.load_map(folder / "maps" / "wks_direct" / "cat0_cat1.map", base=1, n_target=target.n_vertices)
+    truth = np.arange(t.size) % target.n_vertices  # every vertex a source: pairs near and far
+    assert np.array_equal(mw.metrics.errors_at(target, [t], truth), _whole_rows(target, [t], truth))

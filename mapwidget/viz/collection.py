@@ -6,24 +6,24 @@ import html
 
 import ipywidgets as w
 import numpy as np
-from traitlets import Int, TraitError, validate
+from traitlets import Int, TraitError, Unicode, validate
 
 from ..analysis import CollectionAnalysis
 from ..correspondence import analyze_collection
 from .camera import checked_up
 from .colors import DEFAULT_CMAP
-from .display import Paint, joint_paint, pair_frames
+from .display import Paint, joint_paint, pair_frames, texture_paint
 from .html import Pane, document, paint_state
-from .model import ColourState
+from .model import ColourState, TextureState, one_of
 from .plot import agg_figure, canvas_png
 from .scene import ShapeView
-from .static import plot_shapes
-from .widget import CMAPS, ColorBar, Inspector, plot_layout
+from .static import plot_shapes, texture_rows
+from .widget import CMAPS, ColorBar, Inspector, pattern_slider, plot_layout
 
 __all__ = ["CollectionModel", "CollectionInspector"]
 
 
-class CollectionModel(ColourState):
+class CollectionModel(ColourState, TextureState):
     """The state of an inspector of a collection: the joint function shown and the map shown with it.
 
     Parameters
@@ -40,10 +40,15 @@ class CollectionModel(ColourState):
         Passed to :func:`mapwidget.analyze_collection`.
     """
 
+    #: ``"joint"``: a joint function and its pull-back; ``"texture"``: checks on
+    #: the target carried to the source shown by its map.
+    VIEWS = ("joint", "texture")
+
     function = Int(1).tag(sync=True)
     map_index = Int(None, allow_none=True).tag(sync=True)
+    view = Unicode("joint").tag(sync=True)
 
-    STATE = ("function", "map_index", "cmap", "color_range")
+    STATE = ("function", "map_index", "cmap", "color_range", "view", "pattern_size")
 
     def frames(self, i: int):
         """View frames of source ``i`` and the target: the target on its own up axis
@@ -81,6 +86,10 @@ class CollectionModel(ColourState):
             raise TraitError(f"function must be in 1..{k} (the collection's k); got {v}")
         return v
 
+    @validate("view")
+    def _valid_view(self, proposal):
+        return one_of("view", proposal["value"], self.VIEWS)
+
     @validate("map_index")
     def _valid_map(self, proposal):
         v, n = proposal["value"], self.collection.n_maps
@@ -95,7 +104,11 @@ class CollectionModel(ColourState):
         return self.collection.most_distorting(j) if self.map_index is None else self.map_index
 
     def paint(self) -> Paint:
-        """Joint function ``w_j`` on the target, ``w_j ∘ T_i`` on the source shown (:mod:`mapwidget.viz.display`)."""
+        """Joint function ``w_j`` on the target, ``w_j ∘ T_i`` on the source shown; or, in the
+        texture view, the target's checks carried to that source (:mod:`mapwidget.viz.display`)."""
+        if self.view == "texture":
+            c, i = self.collection, self.selected_map
+            return texture_paint(c.sources[i], c.target, c.maps[i], self.frames(i)[1], pattern_size=self.pattern_size)
         return joint_paint(
             self.collection, self.function - 1, self.selected_map, cmap=self.cmap, color_range=self.color_range
         )
@@ -130,6 +143,9 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
     ``map_index``    None (the map that distorts it most) or a map's number
     ``cmap``         any matplotlib colour map name
     ``color_range``  None (automatic, shared) or ``(low, high)``
+    ``view``         ``"joint"`` or ``"texture"`` (the target's checks carried
+                     to the source shown)
+    ``pattern_size`` > 0: edge of a texture check, a fraction of the target's radius
     ================ ====================================================
     """
 
@@ -155,6 +171,8 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         names = [(f"{i}: {s.name or 'source'}", i) for i, s in enumerate(c.sources)]
         self.map_menu = w.Dropdown(options=[("most distorting", -1)] + names, value=-1, description="source")
         self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
+        self.view_buttons = w.ToggleButtons(options=list(self.VIEWS), description="view")
+        self.pattern_slider = pattern_slider(self.pattern_size)
         self.source_box = w.Box()
         self.bars = w.Image(format="png", layout=plot_layout())
         self.colorbar = ColorBar(width)
@@ -163,7 +181,21 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         self.children = [
             w.HBox([self.source_box, self.target_view.renderer]),
             self.colorbar,
-            w.HBox([w.VBox([self.function_slider, self.map_menu, self.cmap_menu, self.readout]), self.bars]),
+            w.HBox(
+                [
+                    w.VBox(
+                        [
+                            self.view_buttons,
+                            self.function_slider,
+                            self.map_menu,
+                            self.cmap_menu,
+                            self.pattern_slider,
+                            self.readout,
+                        ]
+                    ),
+                    self.bars,
+                ]
+            ),
             self.status,
         ]
         self._bind("function", self.function_slider)
@@ -174,6 +206,8 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
             from_control=lambda v: None if v == -1 else int(v),
         )
         self._bind("cmap", self.cmap_menu)
+        self._bind("view", self.view_buttons)
+        self._bind("pattern_size", self.pattern_slider)
         self._start()
 
     def __repr__(self):
@@ -203,11 +237,17 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
             states.append(
                 paint_state(p, {"source": f"source-{shown[j]}", "target": "target"}, label, "joint functions", j)
             )
+        start = js.index(self.function - 1)
+        for i in sources:
+            if self.view == "texture" and i == shown[self.function - 1]:
+                start = len(states)
+            p = texture_paint(c.sources[i], c.target, c.maps[i], self.frames(i)[1], pattern_size=self.pattern_size)
+            states.append(paint_state(p, {"source": f"source-{i}", "target": "target"}, f"texture: map {i}", "texture"))
         return document(
             f"{c.n_maps} maps -> {c.target.name or 'target'}",
             panes,
             states,
-            start=js.index(self.function - 1),
+            start=start,
             singular_values=c.singular_values,
             k=c.k,
         )
@@ -216,6 +256,8 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         c = self.collection
         p = self.paint()
         i = self.selected_map
+        if p.faceted:
+            return texture_rows([(f"map {i}", c.sources[i], c.target, p, self.frames(i))], p.bar_label)
         return plot_shapes(
             [(c.sources[i], p.source, p.source_label), (c.target, p.target, p.target_label)],
             shared=True,
@@ -230,12 +272,17 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         p = self.paint()
         i, j = self.selected_map, self.function - 1
         view = self.source_view(i)
-        src_rgb, tgt_rgb = p.colors()
-        view.set_colors(src_rgb)
-        self.target_view.set_colors(tgt_rgb)
+        if p.faceted:
+            view.set_face_colors(p.source_face_rgb)
+            self.target_view.set_face_colors(p.target_face_rgb)
+            self.colorbar.hide(html.escape(p.bar_label))
+        else:
+            src_rgb, tgt_rgb = p.colors()
+            view.set_colors(src_rgb)
+            self.target_view.set_colors(tgt_rgb)
+            label = html.escape(p.bar_label).replace(f"w{j + 1}", f"w<sub>{j + 1}</sub>")
+            self.colorbar.show(p.cmap, *p.range, label)
         self.source_box.children = (view.renderer,)
-        label = html.escape(p.bar_label).replace(f"w{j + 1}", f"w<sub>{j + 1}</sub>")
-        self.colorbar.show(p.cmap, *p.range, label)
         if names & {"function", "map_index"}:
             self.bars.value = _bar_png(c.block_norms[:, j], i, j)
         self.readout.value = (

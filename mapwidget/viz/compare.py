@@ -14,17 +14,17 @@ from ..correspondence import Correspondence
 from ..io import as_shape
 from ..spectrum import BasisStore
 from .colors import DEFAULT_CMAP, SCORE_CMAP, shared_range
-from .display import Paint, indicator_paint, pair_frames, regions_paint, score_paint, score_range
+from .display import Paint, indicator_paint, pair_frames, regions_paint, score_paint, score_range, texture_paint
 from .html import DEFAULT_FUNCTIONS, Pane, State, document
-from .model import SelectionState, one_of
+from .model import SelectionState, TextureState, one_of
 from .scene import ShapeView
-from .static import plot_shapes
-from .widget import ColorBar, Inspector
+from .static import plot_shapes, texture_rows
+from .widget import ColorBar, Inspector, pattern_slider
 
 __all__ = ["CompareModel", "CompareInspector"]
 
 
-class CompareModel(SelectionState):
+class CompareModel(SelectionState, TextureState):
     """The state of a comparison of 2–4 maps of one pair: a view, and the indicator shown in each map's analysis.
 
     Parameters
@@ -45,11 +45,11 @@ class CompareModel(SelectionState):
         One per map; ``diagnoses[i].analysis`` is map i's analysis.
     """
 
-    VIEWS = ("indicators", "score", "regions")
+    VIEWS = ("indicators", "score", "regions", "texture")
 
     view = Unicode("indicators").tag(sync=True)
 
-    STATE = ("view", "index", "end", "cmap", "color_range")
+    STATE = ("view", "index", "end", "cmap", "color_range", "pattern_size")
 
     def __init__(self, source, target, maps, k=30, cmap=DEFAULT_CMAP, *, up=None):
         self._ready = False
@@ -89,6 +89,12 @@ class CompareModel(SelectionState):
         if view == "score":
             lo_hi = score_range(np.concatenate([d.score for d in self.diagnoses]))
             return [score_paint(d, color_range=lo_hi) for d in self.diagnoses]
+        if view == "texture":
+            # one pattern on the target (in the first map's frame of it), carried to the source by each map
+            lead = self.frames[0][1]
+            return [
+                texture_paint(d.source, d.target, d.map, lead, pattern_size=self.pattern_size) for d in self.diagnoses
+            ]
         end = self.end if end is None else end
         i = (self.index if index is None else index) - 1
         paints = [
@@ -102,7 +108,7 @@ class CompareModel(SelectionState):
         return [replace(p, range=lo_hi) for p in paints]
 
     def current_values(self):
-        """Per map, the (source, target) values of the current view (None for regions)."""
+        """Per map, the (source, target) values of the current view (None for regions and texture)."""
         return [None if p.source is None else (p.source, p.target) for p in self.paints()]
 
 
@@ -114,7 +120,9 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
     shrink end, ``Φ_M U``, and ``w``, as :mod:`mapwidget.viz.display` says),
     ``score`` (each map's diagnosis score on the source; the target shows the
     mean score of the vertices mapped there) and ``regions`` (problem regions
-    and their images). One colour range covers every column.
+    and their images), and ``texture`` (checks on the target carried to the
+    source by each map, :func:`mapwidget.viz.display.texture_paint`). One
+    colour range covers every column.
 
     Parameters
     ----------
@@ -139,6 +147,8 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
     ``end``          ``"stretch"`` or ``"shrink"``
     ``cmap``         colour map of the indicator view
     ``color_range``  None (automatic, shared) or ``(low, high)``
+    ``pattern_size`` > 0: edge of a texture check, a fraction of the target's
+                     radius (:data:`mapwidget.viz.display.PATTERN_SIZE`)
     ================ ====================================================
     """
 
@@ -150,6 +160,7 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
         self.view_buttons = w.ToggleButtons(options=list(self.VIEWS), description="view")
         self.index_slider = w.IntSlider(value=1, min=1, max=k, description="indicator", continuous_update=False)
         self.end_buttons = w.ToggleButtons(options=["stretch", "shrink"], description="end")
+        self.pattern_slider = pattern_slider(self.pattern_size)
         self.colorbar = ColorBar(min(2 * width, 520))
         self.readouts = [w.HTML(layout=w.Layout(width=f"{width}px")) for _ in self.names]
         self.status = w.HTML()
@@ -162,11 +173,13 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
             self.colorbar,
             w.HBox([self.view_buttons, self.end_buttons]),
             self.index_slider,
+            self.pattern_slider,
             self.status,
         ]
         self._bind("view", self.view_buttons)
         self._bind("index", self.index_slider)
         self._bind("end", self.end_buttons)
+        self._bind("pattern_size", self.pattern_slider)
         self._start()
 
     def __repr__(self):
@@ -193,7 +206,7 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
             for end, i in positions
         ]
         start = positions.index(current)
-        for view in ("score", "regions"):
+        for view in ("score", "regions", "texture"):
             if view == self.view:
                 start = len(states)
             states.append(self._state(view, "views", self.paints(view)))
@@ -205,15 +218,17 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
         )
 
     def _state(self, label, group, paints):
-        colors, labels = {}, {}
+        colors, labels, faces = {}, {}, {}
         for i, p in enumerate(paints):
             src, tgt = p.colors()
             colors[f"source-{i}"], colors[f"target-{i}"] = src, tgt
             labels[f"source-{i}"], labels[f"target-{i}"] = p.source_label, p.target_label
+            faces[f"source-{i}"], faces[f"target-{i}"] = p.source_face_rgb, p.target_face_rgb
         first = paints[0]
         bar = None if first.range is None or first.cmap is None else (first.cmap, *first.range)
         what = {"indicators": "indicator values", "views": label}[group]
-        return State(label, group, colors, labels, bar, f"{what}, one scale for every map")
+        note = first.bar_label if first.faceted else f"{what}, one scale for every map"
+        return State(label, group, colors, labels, bar, note, face_colors=faces if first.faceted else None)
 
     def _snapshot_figure(self):
         if self.view == "regions":  # the picture shows each source's score, on one scale for every map
@@ -223,6 +238,12 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
                 panels, ncols=1, shared=True, cmap=SCORE_CMAP, color_range=lo_hi, up=[f[0] for f in self.frames]
             )
         paints = self.paints()
+        if self.view == "texture":
+            rows = [
+                (name, d.source, d.target, p, f)
+                for name, d, p, f in zip(self.names, self.diagnoses, paints, self.frames)
+            ]
+            return texture_rows(rows, paints[0].bar_label)
         panels = []
         for name, d, p in zip(self.names, self.diagnoses, paints):
             panels += [(d.source, p.source, f"{name}: source"), (d.target, p.target, f"{name}: target")]
@@ -233,15 +254,21 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
     def _draw(self, names):
         paints = self.paints()
         first = paints[0]
-        if first.range is None or first.cmap is None:
+        if first.faceted:
+            self.colorbar.hide(html.escape(first.bar_label))
+        elif first.range is None or first.cmap is None:
             self.colorbar.hide("regions in distinct colours; their images on the target in the same colours")
         else:
             what = "indicator values" if self.view == "indicators" else "diagnosis score"
             self.colorbar.show(first.cmap, *first.range, f"{what}, one scale for every map")
         for d, p, sv, tv, readout in zip(self.diagnoses, paints, self.source_views, self.target_views, self.readouts):
-            src_rgb, tgt_rgb = p.colors()
-            sv.set_colors(src_rgb)
-            tv.set_colors(tgt_rgb)
+            if p.faceted:
+                sv.set_face_colors(p.source_face_rgb)
+                tv.set_face_colors(p.target_face_rgb)
+            else:
+                src_rgb, tgt_rgb = p.colors()
+                sv.set_colors(src_rgb)
+                tv.set_colors(tgt_rgb)
             j = self.position(d.analysis.k)
             verdict = {"kept": "orientation kept", "unclear": "orientation UNCLEAR", "mirrored": "FLIPPED"}[d.verdict]
             readout.value = (

@@ -63,6 +63,7 @@ __all__ = [
     "texture_paint",
     "checked_pattern_size",
     "PATTERN_SIZE",
+    "PATTERN_RANGE",
 ]
 
 #: Grey of a shape that a view leaves uncoloured (the target in the error view).
@@ -297,6 +298,8 @@ def pair_frames(source: Shape, target: Shape, t=None, *, up=None, anchor: str = 
 #: Edge of a texture check, as a fraction of the target's bounding radius (about
 #: ten checks across a shape: they read on the demo and on 5k-vertex TOSCA meshes).
 PATTERN_SIZE = 0.2
+#: The range of check sizes the inspectors' sliders offer (any positive size can be set in code).
+PATTERN_RANGE = (0.02, 2.0)
 
 
 def checked_pattern_size(size) -> float:

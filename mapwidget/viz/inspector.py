@@ -31,7 +31,7 @@ from .model import MapModel
 from .plot import SingularValuePlot
 from .scene import ShapeView
 from .static import plot_analysis, plot_diagnosis, plot_shapes, plot_texture, sv_title
-from .widget import CMAPS, ColorBar, Inspector, plot_layout
+from .widget import CMAPS, ColorBar, Inspector, pattern_slider, plot_layout
 
 __all__ = ["MapInspector", "PairScene"]
 
@@ -278,6 +278,7 @@ class MapInspector(MapModel, Inspector, w.VBox):
             options=list(self.views), description="view", style={"button_width": "84px"}
         )
         self.cmap_menu = w.Dropdown(options=list(dict.fromkeys((cmap,) + CMAPS)), value=cmap, description="colours")
+        self.pattern_slider = pattern_slider(self.pattern_size)
         # "initial": the description is as wide as its text (the default width cut it off)
         wide = {"description_width": "initial"}
         self.global_view_box = w.Checkbox(description="global view (XYZ colour transfer)", style=wide)
@@ -306,6 +307,7 @@ class MapInspector(MapModel, Inspector, w.VBox):
                 self.measure_menu,
                 self.operator_menu,
                 self.cmap_menu,
+                self.pattern_slider,
                 w.HBox([self.global_view_box, self.link_box, self.wireframe_box]),
                 w.HBox([self.add_landmark_button, self.clear_landmarks_button]),
                 self.readout,
@@ -320,6 +322,7 @@ class MapInspector(MapModel, Inspector, w.VBox):
             ("operator", self.operator_menu),
             ("view", self.view_buttons),
             ("cmap", self.cmap_menu),
+            ("pattern_size", self.pattern_slider),
             ("global_view", self.global_view_box),
             ("linked", self.link_box),
             ("wireframe", self.wireframe_box),

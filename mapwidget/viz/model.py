@@ -44,7 +44,7 @@ from .display import (
     texture_paint,
 )
 
-__all__ = ["Model", "ColourState", "SelectionState", "MapModel", "one_of", "VIEWS"]
+__all__ = ["Model", "ColourState", "SelectionState", "TextureState", "MapModel", "one_of", "VIEWS"]
 
 #: Every view an inspector of one map can show (see :mod:`mapwidget.viz.display`).
 VIEWS = ("indicators", "regions", "score", "texture", "error")
@@ -156,13 +156,26 @@ class SelectionState(ColourState):
         return i if self.end == "stretch" else k - 1 - i
 
 
+class TextureState(Model):
+    """``pattern_size``: the edge of a check of the texture view (:func:`mapwidget.viz.display.texture_paint`)."""
+
+    pattern_size = FloatTrait(PATTERN_SIZE, help="edge of a texture check (fraction of the radius)").tag(sync=True)
+
+    @validate("pattern_size")
+    def _valid_pattern_size(self, proposal):
+        try:
+            return checked_pattern_size(proposal["value"])
+        except ValueError as exc:
+            raise TraitError(str(exc)) from None
+
+
 def _checked_vertex(name, value, n):
     if value is not None and not 0 <= value < n:
         raise TraitError(f"{name} must be a source vertex in 0..{n - 1} (or None); got {value}")
     return value
 
 
-class MapModel(SelectionState):
+class MapModel(SelectionState, TextureState):
     """The state of an inspector of one map ``T: M → N``, and what derives from it.
 
     Parameters
@@ -215,7 +228,6 @@ class MapModel(SelectionState):
     lines = Bool(False).tag(sync=True)
     wireframe = Bool(False).tag(sync=True)
     view = Unicode("indicators").tag(sync=True)
-    pattern_size = FloatTrait(PATTERN_SIZE, help="edge of a texture check (fraction of the radius)").tag(sync=True)
 
     #: The state traits, in the order the inspector lists them.
     STATE = (
@@ -384,13 +396,6 @@ class MapModel(SelectionState):
     @validate("selected_vertex")
     def _valid_vertex(self, proposal):
         return _checked_vertex("selected_vertex", proposal["value"], self.source.n_vertices)
-
-    @validate("pattern_size")
-    def _valid_pattern_size(self, proposal):
-        try:
-            return checked_pattern_size(proposal["value"])
-        except ValueError as exc:
-            raise TraitError(str(exc)) from None
 
     @validate("landmarks")
     def _valid_landmarks(self, proposal):

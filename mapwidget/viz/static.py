@@ -26,6 +26,7 @@ from .colors import DEFAULT_CMAP, POINT_PALETTE, REGION_PALETTE, SCORE_CMAP, che
 from .deps import require
 from .display import (
     PATTERN_SIZE,
+    Paint,
     checked_pattern_size,
     indicator_paint,
     indicator_position,
@@ -52,6 +53,7 @@ __all__ = [
     "facing_azimuth",
     "plot_diagnosis",
     "plot_texture",
+    "texture_rows",
     "score_range",
 ]
 
@@ -613,26 +615,63 @@ def plot_texture(
     path : str, optional
         Save the figure there.
     """
-    plt = require("matplotlib.pyplot", "a static figure")
     checked_pattern_size(pattern_size)
     source, target = needs_shapes(analysis, "plot_texture")
     if analysis.map is None:
         raise ValueError("plot_texture carries a pattern through the point map; this analysis has none (analyze_map)")
     views = pair_frames(source, target, analysis.map, up=up)
     paint = texture_paint(source, target, analysis.map, views[1], pattern_size=pattern_size)
+    return texture_rows(
+        [("", source, target, paint, views)],
+        paint.bar_label + (f"\n{views.note}" if views.note else ""),
+        elev=elev,
+        azim=azim,
+        figsize=figsize,
+        path=path,
+        dpi=dpi,
+    )
+
+
+def texture_rows(
+    rows: Sequence[tuple[str, Shape, Shape, Paint, Sequence]],
+    title: str,
+    *,
+    elev: float = 20,
+    azim: float | None = None,
+    figsize: tuple[float, float] | None = None,
+    path: str | os.PathLike | None = None,
+    dpi: int = 110,
+) -> Figure:
+    """Texture-transfer panels, one row per map: its source, then its target.
+
+    Parameters
+    ----------
+    rows : sequence of (name, source, target, Paint, frames)
+        A name for the row (may be empty), the two shapes, the
+        :func:`~mapwidget.viz.display.texture_paint` of the map and the pair's
+        view frames (:func:`~mapwidget.viz.display.pair_frames`).
+    title : str
+        The figure's title.
+    figsize : (float, float), optional
+        Default 8 wide, 4.2 high per row.
+    """
+    plt = require("matplotlib.pyplot", "a static figure")
     side = DEFAULT_AZIM if azim is None else azim
-    fig = plt.figure(figsize=figsize)
-    fig.subplots_adjust(left=0, right=1, top=0.8, bottom=0.02, wspace=0.0)
-    for i, (shape, faces, title) in enumerate(
-        (
-            (source, paint.source_face_rgb, _named("source M", source) + f"\n{paint.source_label}"),
-            (target, paint.target_face_rgb, _named("target N", target) + f"\n{paint.target_label}"),
-        )
-    ):
-        ax = fig.add_subplot(1, 2, i + 1, projection="3d")
-        draw_shape(ax, shape, None, 0, 1, elev=elev, azim=side, zoom=1.7, up=views[i], face_colors=faces)
-        ax.set_title(_plain(title), fontsize=10)
-    fig.suptitle(_plain(paint.bar_label + (f"\n{views.note}" if views.note else "")), fontsize=9)
+    fig = plt.figure(figsize=figsize or (8, 4.2 * len(rows)))
+    top = 1 - 0.2 / len(rows)
+    fig.subplots_adjust(left=0, right=1, top=top, bottom=0.02, wspace=0.0, hspace=0.15)
+    for r, (name, source, target, paint, frames) in enumerate(rows):
+        lead = f"{name}: " if name else ""
+        for i, (shape, faces, title_i) in enumerate(
+            (
+                (source, paint.source_face_rgb, lead + _named("source M", source) + f"\n{paint.source_label}"),
+                (target, paint.target_face_rgb, lead + _named("target N", target) + f"\n{paint.target_label}"),
+            )
+        ):
+            ax = fig.add_subplot(len(rows), 2, 2 * r + i + 1, projection="3d")
+            draw_shape(ax, shape, None, 0, 1, elev=elev, azim=side, zoom=1.7, up=frames[i], face_colors=faces)
+            ax.set_title(_plain(title_i), fontsize=10)
+    fig.suptitle(_plain(title), fontsize=9)
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return fig

@@ -18,13 +18,15 @@ import traceback
 from contextlib import contextmanager
 
 import ipywidgets as w
+import numpy as np
 
 from .deps import require
+from .display import PATTERN_RANGE
 from .html import iframe
 from .plot import colorbar_png
 from .rendering import renderers
 
-__all__ = ["Inspector", "ColorBar", "CMAPS", "plot_layout"]
+__all__ = ["Inspector", "ColorBar", "CMAPS", "plot_layout", "pattern_slider"]
 
 #: Colour maps offered by the "colours" menus (any matplotlib name can be set).
 CMAPS = ("RdBu_r", "coolwarm", "viridis", "magma", "PiYG")
@@ -37,6 +39,23 @@ def plot_layout():
     stretched the plot vertically next to the taller control column.
     """
     return w.Layout(width="360px", height="260px", align_self="flex-start", object_fit="contain")
+
+
+def pattern_slider(value):
+    """The "check size" slider of a texture view (:data:`mapwidget.viz.display.PATTERN_RANGE`).
+
+    On a log scale: the checks read from fine (a few per limb) to coarse (a few per shape).
+    """
+    return w.FloatLogSlider(
+        value=value,
+        base=10,
+        min=np.log10(PATTERN_RANGE[0]),
+        max=np.log10(PATTERN_RANGE[1]),
+        step=0.05,
+        description="check size",
+        readout_format=".2f",
+        continuous_update=False,
+    )
 
 
 class ColorBar(w.HBox):
