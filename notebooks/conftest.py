@@ -18,7 +18,11 @@ os.environ.setdefault("MAPWIDGET_PROGRESS", "off")
 # resolved here, against the directory pytest was started from
 if os.environ.get("MAPWIDGET_DATA", "").strip():
     os.environ["MAPWIDGET_DATA"] = os.path.abspath(os.path.expanduser(os.environ["MAPWIDGET_DATA"].strip()))
-os.environ.setdefault("MAPWIDGET_CACHE", tempfile.mkdtemp(prefix="mapwidget-nbval-cache-"))
+# scripts/test.sh gives both its runs one cache (MAPWIDGET_TEST_CACHE): the two-thread
+# run checks the notebooks on the bases the first run solved
+os.environ.setdefault(
+    "MAPWIDGET_CACHE", os.environ.get("MAPWIDGET_TEST_CACHE") or tempfile.mkdtemp(prefix="mapwidget-nbval-cache-")
+)
 
 
 def needs_data(path):
@@ -51,10 +55,13 @@ def pytest_runtest_setup(item):
     the parent of the worker's ``popen-<worker>`` folder), so a notebook's bases are
     solved once per BLAS setting of a run, not once per kernel. This hook runs before
     nbval starts a notebook's kernel (when its first cell is set up), and the kernel
-    inherits the variable. Without xdist (the two-thread pass of scripts/test.sh)
-    the private cache set above stays: that pass solves every basis again.
+    inherits the variable. ``$MAPWIDGET_TEST_CACHE`` (set by scripts/test.sh for
+    both its runs) wins over both.
     """
     worker = os.environ.get("PYTEST_XDIST_WORKER")
+    if os.environ.get("MAPWIDGET_TEST_CACHE"):
+        os.environ["MAPWIDGET_CACHE"] = os.environ["MAPWIDGET_TEST_CACHE"]
+        return
     if not worker:
         return
     base = item.config._tmp_path_factory.getbasetemp()

@@ -25,11 +25,15 @@ fi
 # per front end, each notebook's cells on one worker (tests/conftest.py groups
 # them). The slowest tests are listed at the end of each run.
 # A checked output that depends on the BLAS thread count must fail here, not on
-# someone else's machine: the notebooks run under both settings, each setting with
-# a basis cache of its own (so the eigenproblems are solved under each; in the
-# first run the notebook checks and the browser runs share one, all on one thread). The run on two
+# someone else's machine: the notebooks run under both settings. The run on two
 # workers has one BLAS thread each (two workers with two threads each on two
 # cores made every test 2-3 times slower); the notebooks then run again alone,
-# with two threads.
+# with two threads, on the bases the first run solved and kept in one cache for
+# both (MAPWIDGET_TEST_CACHE). That the bases themselves come out the same under
+# one and two threads is tested where they are solved
+# (tests/test_solvers.py::test_bases_are_the_same_under_one_and_two_blas_threads).
+MAPWIDGET_TEST_CACHE="$(mktemp -d "${TMPDIR:-/tmp}/mapwidget-test-cache-XXXXXX")"
+export MAPWIDGET_TEST_CACHE
+trap 'rm -rf "$MAPWIDGET_TEST_CACHE"' EXIT
 threads 1 python -m pytest -n 2 --dist loadgroup --durations=20
 threads 2 python -m pytest notebooks --durations=10

@@ -66,10 +66,13 @@ def run_cli(*args, cwd=None, **kwargs):
 def session_cache(tmp_path_factory):
     """The basis cache of this test session (never the user's; conftest points every test at it).
 
-    Under pytest-xdist every worker has a base folder of its own inside the
-    session's; the cache sits in the session's, shared by the workers (entries
+    ``$MAPWIDGET_TEST_CACHE`` when set (scripts/test.sh sets it, so that its
+    two-thread notebook run finds the bases of the first run). Otherwise, under
+    pytest-xdist every worker has a base folder of its own inside the session's; the cache sits in the session's, shared by the workers (entries
     are written to a temporary file and renamed, so concurrent writers are safe).
     """
+    if os.environ.get("MAPWIDGET_TEST_CACHE"):  # scripts/test.sh: one cache for its two runs
+        return Path(os.environ["MAPWIDGET_TEST_CACHE"])
     base = tmp_path_factory.getbasetemp()
     worker = os.environ.get("PYTEST_XDIST_WORKER")
     # a worker's base folder is <session>/popen-<worker>; anything else (a pytest run in a

@@ -182,3 +182,39 @@ def test_parallel_workers_run_under_the_callers_settings(tmp_path):
     with mw.config_context(cache=str(tmp_path)):
         assert parallel.parallel_calls(_cache_setting, [(0,)], n_jobs=2) == [str(tmp_path)]
     assert parallel.parallel_calls(_cache_setting, [(0,)], n_jobs=2) == [True]
+
+
+def _solved(shape, k, solver, threads):
+    from threadpoolctl import threadpool_limits
+
+    from mapwidget.spec import SpectralSpec
+    from mapwidget.spectrum import solve_basis
+
+    with threadpool_limits(threads, user_api="blas"), mw.config_context(cache=False, progress=False):
+        return solve_basis(shape, k, SpectralSpec("area", solver=solver))
+
+
+@pytest.mark.parametrize(
+    "mesh,k,solver",
+    [("demo", 60, "dense"), ("cat-00", 60, "eigsh"), ("cat-00", 200, "slicing"), ("lion-00", 300, "slicing")],
+)
+def test_bases_are_the_same_under_one_and_two_blas_threads(mesh, k, solver, request):
+    # scripts/test.sh checks the notebooks under two threads with the bases the one-thread
+    # run solved: this is what makes that enough. Eigenvalues agree to round-off, and so does
+    # every eigenvector of a separated eigenvalue, sign included; a cluster spans one space.
+    if mesh == "demo":
+        shape = datasets.demo_pair(subdivisions=4).target
+    else:
+        shape = mw.load_shape(request.getfixturevalue("data") / "sumner" / f"{mesh}.off")
+    one, two = _solved(shape, k, solver, 1), _solved(shape, k, solver, 2)
+    lam = one.eigenvalues
+    np.testing.assert_allclose(two.eigenvalues, lam, rtol=1e-9, atol=1e-9 * lam[-1])
+    gaps = np.diff(lam)
+    alone = np.ones(k, dtype=bool)
+    close = gaps < 1e-6 * lam[-1]
+    alone[:-1] &= ~close
+    alone[1:] &= ~close
+    assert alone.sum() >= k // 2  # the test has separated pairs to check
+    diff = np.abs(one.eigenvectors[:, alone] - two.eigenvectors[:, alone]).max(axis=0)
+    scale = np.abs(one.eigenvectors[:, alone]).max(axis=0)
+    assert np.all(diff <= 1e-6 * scale), (np.flatnonzero(alone)[diff > 1e-6 * scale], diff.max())
