@@ -45,7 +45,8 @@ def fresh_venv(path, drop=()):
     env = {
         k: v
         for k, v in os.environ.items()
-        if k not in ("VIRTUAL_ENV", "PYTHONPATH", *drop) and not k.startswith("PYTEST_XDIST")
+        # a pytest run in the venv is a session of its own, with a cache of its own
+        if k not in ("VIRTUAL_ENV", "PYTHONPATH", "MAPWIDGET_TEST_CACHE", *drop) and not k.startswith("PYTEST_XDIST")
     }
     env.update(
         PATH=f"{bindir}{os.pathsep}{env.get('PATH', '')}", PIP_DISABLE_PIP_VERSION_CHECK="1", MAPWIDGET_PROGRESS="off"
@@ -80,13 +81,16 @@ def session_cache(tmp_path_factory):
     return (base.parent if worker and base.name == f"popen-{worker}" else base) / "cache"
 
 
-def start_jupyter(root, front_end, cache, progress=False):
+def start_jupyter(root, front_end, cache, progress=False, kernels=True):
     """A JupyterLab (``"lab"``) or Notebook 7 server on 127.0.0.1 serving ``root``, no token.
 
     Kernels run with progress bars off unless ``progress`` (bars as a user sees
     them), and keep their bases in ``cache``: pass the session's cache folder
     (conftest's), so that no run depends on the user's cache and the notebook
     checks later in the session find the bases the browser runs solved.
+
+    ``kernels=False``: opening a notebook starts no kernel (the front ends'
+    ``notebook_starts_kernel``), as in a host without one.
 
     Returns ``(process, base_url)`` once the server answers; fails the test with
     the end of its log if it does not start. Stop it with :func:`stop_jupyter`.
@@ -124,6 +128,9 @@ def start_jupyter(root, front_end, cache, progress=False):
         "--ServerApp.disable_check_xsrf=True",
         "--allow-root",
     ]
+    if not kernels:
+        app = "LabApp" if front_end == "lab" else "JupyterNotebookApp"
+        cmd.append(f"--{app}.notebook_starts_kernel=False")
     log_path = Path(root) / "server.log"
     with open(log_path, "w") as log:
         proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)

@@ -1,6 +1,7 @@
 """binder/ works: its requirements install in a fresh virtual environment, its
 postBuild installs the package, and the quickstart runs there without the real data."""
 
+import sys
 from pathlib import Path
 
 from helpers import fresh_venv, run_checked
@@ -22,7 +23,10 @@ print(f"errors={len(errors)} widgets={len(widgets)} images={len(images)}")
 def test_binder_environment_runs_the_quickstart(tmp_path):
     venv = tmp_path / "binder-venv"
     python, env = fresh_venv(venv, drop=("MAPWIDGET_DATA",))
-    run_checked([python, "-m", "pip", "install", "-q", "-r", ROOT / "binder" / "requirements.txt"], env=env)
+    # repo2docker installs requirements.txt with pip; uv (a test dependency) installs the
+    # same packages in seconds. postBuild runs as written, with its own pip.
+    requirements = ROOT / "binder" / "requirements.txt"
+    run_checked([sys.executable, "-m", "uv", "pip", "install", "-q", "--python", python, "-r", requirements], env=env)
     run_checked(["bash", ROOT / "binder" / "postBuild"], cwd=ROOT, env=env)
     # the package was installed into the venv, not taken from this checkout
     where = run_checked([python, "-c", "import mapwidget, sys; print(mapwidget.__file__)"], cwd=tmp_path, env=env)

@@ -1,5 +1,6 @@
-"""Every committed notebook opened without running it, in JupyterLab and in Notebook 7:
-a picture where each inspector is (the PNG in its display bundle), no widget error."""
+"""Every committed notebook opened without running it and with no kernel (as GitHub,
+nbviewer or a host without Python shows it), in JupyterLab and in Notebook 7: a
+picture where each inspector is (the PNG in its display bundle), no widget error."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import launch_chromium, require_chromium, session_cache, shutdown_kernels, start_jupyter, stop_jupyter
+from helpers import launch_chromium, require_chromium, session_cache, start_jupyter, stop_jupyter
 
 pytestmark = pytest.mark.ui
 
@@ -33,7 +34,8 @@ def server(request, tmp_path_factory):
     root = tmp_path_factory.mktemp(f"static-{request.param}")
     for path in NOTEBOOKS:
         shutil.copy(path, root / path.name)
-    proc, base = start_jupyter(root, request.param, session_cache(tmp_path_factory))
+    # no kernel starts when a notebook opens: what a host without one shows
+    proc, base = start_jupyter(root, request.param, session_cache(tmp_path_factory), kernels=False)
     yield request.param, base
     stop_jupyter(proc)
 
@@ -68,6 +70,13 @@ def test_committed_notebook_shows_its_pictures_unrun(server, browser, path):
         assert "Error displaying widget" not in text and "model not found" not in text
         # every picture is there, the inspectors' ones included (no kernel has made their models)
         assert images.count() == expected, (front_end, path.name, images.count(), expected, widgets)
+        assert not _kernels(base), "opening the notebook started a kernel"
     finally:
         page.close()
-        shutdown_kernels(base)  # opening a notebook starts a kernel; this test needs none of them
+
+
+def _kernels(base):
+    import urllib.request
+
+    with urllib.request.urlopen(f"{base}/api/kernels", timeout=10) as reply:
+        return json.load(reply)
