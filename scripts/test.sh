@@ -12,10 +12,13 @@ if [ ! -x /usr/bin/chromium ]; then
     $SUDO apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium >/dev/null
 fi
-# uv installs the same packages as pip (both take the newest that fit) in seconds
-# rather than the minute pip takes for JupyterLab and the rest; it comes from PyPI.
+# uv installs the same packages as pip (both take the newest that fit) in 20 s
+# rather than the 77 s pip takes for JupyterLab and the rest; it comes from PyPI.
+# --compile-bytecode as pip does: where PYTHONDONTWRITEBYTECODE is set (this
+# machine), a venv without .pyc files compiles every import in every process
+# again, which made the browser tests a fifth slower.
 python -m pip install -q "uv>=0.5"
-python -m uv pip install -q --python "$(command -v python)" -e ".[test]"
+python -m uv pip install -q --compile-bytecode --python "$(command -v python)" -e ".[test]"
 threads() { OPENBLAS_NUM_THREADS=$1 OMP_NUM_THREADS=$1 MKL_NUM_THREADS=$1 "${@:2}"; }
 if [ "$#" -gt 0 ]; then
     python -m pytest "$@"

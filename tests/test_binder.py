@@ -26,7 +26,22 @@ def test_binder_environment_runs_the_quickstart(tmp_path):
     # repo2docker installs requirements.txt with pip; uv (a test dependency) installs the
     # same packages in seconds. postBuild runs as written, with its own pip.
     requirements = ROOT / "binder" / "requirements.txt"
-    run_checked([sys.executable, "-m", "uv", "pip", "install", "-q", "--python", python, "-r", requirements], env=env)
+    run_checked(
+        [
+            sys.executable,
+            "-m",
+            "uv",
+            "pip",
+            "install",
+            "-q",
+            "--compile-bytecode",
+            "--python",
+            python,
+            "-r",
+            requirements,
+        ],
+        env=env,
+    )
     run_checked(["bash", ROOT / "binder" / "postBuild"], cwd=ROOT, env=env)
     # the package was installed into the venv, not taken from this checkout
     where = run_checked([python, "-c", "import mapwidget, sys; print(mapwidget.__file__)"], cwd=tmp_path, env=env)

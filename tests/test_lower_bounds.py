@@ -39,7 +39,7 @@ def test_engine_passes_its_tests_with_the_lowest_dependencies(tmp_path):
     py, env = fresh_venv(tmp_path / "lowest")
     pins = lowest_versions()
     # uv (a test dependency) installs what pip would, in seconds
-    install = [sys.executable, "-m", "uv", "pip", "install", "-q", "--python", str(py)]
+    install = [sys.executable, "-m", "uv", "pip", "install", "-q", "--compile-bytecode", "--python", str(py)]
     run_checked([*install, *pins, "pytest"], env=env)
     # the package itself must accept them (no upgrade happens: --no-deps would hide a conflict)
     run_checked([*install, str(ROOT)], env=env)
