@@ -25,7 +25,7 @@ import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.shape import Shape
 from mapwidget.viz.camera import FIT_LIMIT, frame, pair_views, rigid_fit, visible
-from mapwidget.viz.display import pair_frames, texture_paint
+from mapwidget.viz.display import indicator_paint, pair_frames, texture_paint
 
 Z, Y = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
 #: "Agrees": the two true ups within 18° of each other on screen.
@@ -252,6 +252,23 @@ def test_texture_carries_the_target_checks_through_the_map():
         return np.count_nonzero(dark[:-1] != dark[1:])
 
     assert boundaries(fine) > boundaries(paint)
+
+
+def test_a_paint_gives_each_side_its_faces_or_its_vertices():
+    d = datasets.demo_pair(subdivisions=2)
+    views = pair_frames(d.source, d.target, d.map)
+    faces = texture_paint(d.source, d.target, d.map, views[1])
+    rgb, per_face = faces.side_colors("target")
+    assert per_face and rgb is faces.target_face_rgb
+    a = mw.analyze_map(d.source, d.target, d.map, k=6)
+    vertices = indicator_paint(a, 0)
+    src, tgt = vertices.colors()
+    for side, expected in (("source", src), ("target", tgt)):
+        rgb, per_face = vertices.side_colors(side)
+        assert not per_face
+        np.testing.assert_array_equal(rgb, expected)
+    with pytest.raises(ValueError, match="^side must be 'source' or 'target', got 'left'$"):
+        vertices.side_colors("left")
 
 
 @pytest.mark.parametrize("size", [0, -0.1, float("nan"), "big"])

@@ -272,14 +272,11 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         p = self.paint()
         i, j = self.selected_map, self.function - 1
         view = self.source_view(i)
+        view.paint(p, "source")
+        self.target_view.paint(p, "target")
         if p.faceted:
-            view.set_face_colors(p.source_face_rgb)
-            self.target_view.set_face_colors(p.target_face_rgb)
             self.colorbar.hide(html.escape(p.bar_label))
         else:
-            src_rgb, tgt_rgb = p.colors()
-            view.set_colors(src_rgb)
-            self.target_view.set_colors(tgt_rgb)
             label = html.escape(p.bar_label).replace(f"w{j + 1}", f"w<sub>{j + 1}</sub>")
             self.colorbar.show(p.cmap, *p.range, label)
         self.source_box.children = (view.renderer,)

@@ -262,13 +262,8 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
             what = "indicator values" if self.view == "indicators" else "diagnosis score"
             self.colorbar.show(first.cmap, *first.range, f"{what}, one scale for every map")
         for d, p, sv, tv, readout in zip(self.diagnoses, paints, self.source_views, self.target_views, self.readouts):
-            if p.faceted:
-                sv.set_face_colors(p.source_face_rgb)
-                tv.set_face_colors(p.target_face_rgb)
-            else:
-                src_rgb, tgt_rgb = p.colors()
-                sv.set_colors(src_rgb)
-                tv.set_colors(tgt_rgb)
+            sv.paint(p, "source")
+            tv.paint(p, "target")
             j = self.position(d.analysis.k)
             verdict = {"kept": "orientation kept", "unclear": "orientation UNCLEAR", "mirrored": "FLIPPED"}[d.verdict]
             readout.value = (

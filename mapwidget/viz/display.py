@@ -112,6 +112,21 @@ class Paint:
         :attr:`target_face_rgb`; the others fall back to :meth:`colors`."""
         return self.source_face_rgb is not None and self.target_face_rgb is not None
 
+    def side_colors(self, side: str) -> tuple[np.ndarray, bool]:
+        """``(rgb, per_face)`` of one side, ``"source"`` or ``"target"``.
+
+        ``rgb`` is (n_faces, 3) when the paint is :attr:`faceted` (``per_face``
+        True), otherwise (n_vertices, 3), float in [0, 1].
+        """
+        if side not in ("source", "target"):
+            raise ValueError(f"side must be 'source' or 'target', got {side!r}")
+        faces = self.source_face_rgb if side == "source" else self.target_face_rgb
+        if faces is not None and self.faceted:
+            return faces, True
+        if side == "source":
+            return self._rgb(self.source, self.source_rgb), False
+        return self._rgb(self.target, self.target_rgb), False
+
     def _rgb(self, values, rgb):
         if rgb is not None:
             return rgb

@@ -108,13 +108,9 @@ class PairScene:
             self.source_view.set_points(m.landmarks, colours)
             images = m.image_of(m.landmarks)
             self.target_view.set_points([] if images is None else images, colours)
-        if paint is not None and paint.faceted:
-            self.source_view.set_face_colors(paint.source_face_rgb)
-            self.target_view.set_face_colors(paint.target_face_rgb)
-        elif paint is not None:
-            src_rgb, tgt_rgb = paint.colors()
-            self.source_view.set_colors(src_rgb)
-            self.target_view.set_colors(tgt_rgb)
+        if paint is not None:
+            self.source_view.paint(paint, "source")
+            self.target_view.paint(paint, "target")
         if names & m.READOUT:
             x = m.selected_vertex
             self.source_view.mark(x)

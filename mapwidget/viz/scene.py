@@ -130,6 +130,15 @@ class ShapeView:
             antialias=True,
         )
 
+    def paint(self, paint, side):
+        """Show one side (``"source"`` or ``"target"``) of a :class:`~mapwidget.viz.display.Paint`:
+        per-face colours when the paint is faceted, per-vertex colours otherwise."""
+        rgb, per_face = paint.side_colors(side)
+        if per_face:
+            self.set_face_colors(rgb)
+        else:
+            self.set_colors(rgb)
+
     def set_colors(self, rgb):
         """Replace the vertex colours, (n, 3) floats in [0, 1]; sent as uint8."""
         rgb = np.asarray(rgb)
