@@ -30,10 +30,13 @@ from mapwidget.viz.display import indicator_paint, pair_frames, texture_paint
 Z, Y = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
 #: "Agrees": the two true ups within 18° of each other on screen.
 AGREE_ON_SCREEN = 0.95
-#: Sumner poses whose up the contact rule misreads for the posed shape alone and whose
-#: pose leans more than the fit's match angle (26°) against the reference: no rule here
-#: tells their up; listed so that a fix shows up as a failure of this list.
-MISREAD_POSES = {"cat-04", "cat-05", "cat-07", "lion-05", "lion-07"}
+#: Sumner poses lying curled up, whose up the contact rule misreads for the posed shape
+#: alone and whose pose leans more than the fit's match angle (26°) against the
+#: reference: no rule here tells their up; listed so that a fix shows up as a failure.
+MISREAD_POSES = {"cat-04", "cat-07", "lion-07"}
+#: Sumner poses rearing on their hind legs: their own up is read right (decisively), and
+#: the map lays the other shape of the pair 90° from its own up, which the picture says.
+REARING_POSES = {"cat-05", "lion-05"}
 
 
 def _agreement(views, up_source, up_target):
@@ -93,7 +96,7 @@ def real(data):
 
 def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
     """Every map with mean error < 0.2 √area (or no truth: camel, identities of poses)."""
-    wrong, checked = [], 0
+    wrong, silent, checked = [], [], 0
     for name, s, g, t, up, err in real:
         if err is not None and err >= 0.2:
             continue
@@ -101,12 +104,21 @@ def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
         views = pair_views(s, g, t)
         if _agreement(views, up, up) < AGREE_ON_SCREEN:
             wrong.append(name)
+            silent += [name] if not views.note else []
+        posed = name.split()[-1].replace("-00->", "-").replace("->00", "")
+        if posed in REARING_POSES:
+            # the anchor stands on its own, decisive up, not on evidence pooled from the other shape
+            assert (views[0] @ up)[1] > AGREE_ON_SCREEN, name
+            assert views.note.startswith("target shown as the map lays it, 90° from its own up axis (+y)"), views.note
     assert checked >= 100, checked
     # every TOSCA, non-isometric and camel map agrees; the misses are the listed poses
     assert all(n.startswith("sumner") for n in wrong), wrong
     posed = {n.split()[1].replace("-00->", "-").replace("->00", "") for n in wrong}
-    assert posed <= MISREAD_POSES, wrong
+    assert posed <= MISREAD_POSES | REARING_POSES, wrong
     assert len(wrong) <= 10, wrong
+    # a disagreement the picture does not state comes only from the curled poses misread alone
+    assert {n.split()[1].replace("-00->", "-").replace("->00", "") for n in silent} <= {"cat-07", "lion-07"}, silent
+    assert len(silent) <= 4, silent
 
 
 def test_a_target_written_in_another_convention_is_drawn_the_same(real):

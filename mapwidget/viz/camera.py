@@ -149,6 +149,13 @@ def up_axis(*shapes) -> str:
     return _decide(evidence)
 
 
+def _decisive(evidence) -> bool:
+    """True when one axis' ground contact is :data:`DECISIVE` times the other's (see :func:`pair_views`)."""
+    y = max(evidence["+y"][0], evidence["-y"][0])
+    z = max(evidence["+z"][0], evidence["-z"][0])
+    return max(y, z) >= DECISIVE * min(y, z)
+
+
 def _decide(evidence) -> str:
     """The up axis from contact evidence {axis: (contact, height)} (see :func:`up_axis`)."""
     axis = max("yz", key=lambda a: max(evidence["+" + a][0], evidence["-" + a][0]))
@@ -200,6 +207,14 @@ CONTACT_GAIN = 1.0
 #: lays it on when the two are within this cosine (26°): a larger tilt is pose, not a file
 #: axis (a sitting cat leans 64° against a standing one).
 MATCH = 0.9
+#: A shape's own ground-contact evidence decides its up alone (not pooled with the
+#: other shape's, not overruled by the fit) when its widest contact along one axis
+#: (±y or ±z) is at least this many times its widest along the other: it plainly
+#: stands that way, whatever pose the other shape is in (a cat rearing on its hind
+#: legs beside a standing one). On the project's 117 good real maps the ratio is at
+#: most 3.0 wherever the other shape's evidence was needed (camels, lions lying low)
+#: and at least 5.0 for the standing and rearing Sumner animals.
+DECISIVE = 4.0
 #: Point pairs the fit uses at most (every m-th source vertex).
 FIT_SAMPLES = 4000
 
@@ -298,16 +313,24 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
 
     The rule, in order:
 
-    1. The anchor stands on its own up axis (:func:`up_axis` of that shape
-       alone, never pooled with the other), or on ``up`` when given.
-    2. A rigid fit of the map's own point pairs (:func:`rigid_fit`: rotation
+    1. A rigid fit of the map's own point pairs (:func:`rigid_fit`: rotation
        only, normalised coordinates, the best half of the pairs, 3 rounds)
        says how the other shape lies against the anchor.
-    3. If the fit puts the other shape's own up axis within 78° of the
-       anchor's up (cosine ≥ :data:`AGREE`), it stands on that axis: files are
-       written upright, and the remaining tilt is pose. Otherwise its own axis
-       was misread (or the file is turned) and the fit decides its up; the
-       note says so.
+    2. The anchor's up is ``up`` when given. Otherwise it is read from the
+       anchor's ground contact (:func:`up_axis` evidence). When that evidence
+       is decisive (one axis' contact :data:`DECISIVE` times the other's) it
+       decides alone. When it is not, each axis of the other shape that the
+       fit lays within 26° of an anchor axis (cosine ≥ :data:`MATCH`) adds its
+       evidence to that axis: evidence pooled in one frame, never file axes
+       pooled blindly.
+    3. The other shape stands on its own up axis when its own evidence is
+       decisive; when the fit then leans it more than 78° (cosine <
+       :data:`AGREE`) the note says by how much. Otherwise it stands on the
+       file axis the fit lays on the anchor's up, or on its own axis if the
+       fit puts that within 78° of the anchor's up and it gives at least as
+       much ground as the fit's up: files are written upright, and the
+       remaining tilt is pose. Otherwise its own axis was misread (or the file
+       is turned) and the fit decides its up; the note says so.
     4. The fit turns it about its up axis to face the way the anchor faces.
     5. A map too inconsistent to fit (kept pairs farther apart than
        :data:`FIT_LIMIT` after the fit) leaves the other shape in its own
@@ -354,8 +377,10 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
         return PairViews(*views, up=first_up, turned=False, own_up=True, fit_error=rms, note=note)
     # Both shapes' ground-contact evidence, each axis of the second counted for the
     # anchor's axis the fit lays it on (evidence pooled in one frame, not file axes
-    # pooled blindly: a y-up file beside a z-up one adds its +y to the other's +z).
-    evidence = _contact(first.vertices, first.faces)
+    # pooled blindly: a y-up file beside a z-up one adds its +y to the other's +z);
+    # the pooled evidence is used only where the anchor's own does not decide.
+    own_first = _contact(first.vertices, first.faces)
+    evidence = dict(own_first)
     second_evidence = _contact(second.vertices, second.faces)
     matched = {}
     for key, (hull, height) in second_evidence.items():
@@ -364,7 +389,10 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
         if float(_axis_vector(near) @ laid) >= MATCH:
             evidence[near] = (evidence[near][0] + hull, evidence[near][1] + height)
             matched[near] = key
-    first_up = _decide(evidence) if up is None else checked_up(up)
+    if up is not None:
+        first_up = checked_up(up)
+    else:
+        first_up = _decide(own_first if _decisive(own_first) else evidence)
     anchored = frame(first_up)
     up_anchor = _axis_vector(anchored)  # the anchor's up, in its coordinates
     if first_up in matched:  # the second shape's file axis the fit lays on the anchor's up
@@ -382,11 +410,22 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
         and _contact_along(second.vertices, own_vector) >= CONTACT_GAIN * _contact_along(second.vertices, fitted_up)
     )
     chosen = own_vector if own_up else fitted_up
+    name = "target" if anchor == "source" else "source"
+    decided = _decide(second_evidence)
+    lean = float(np.degrees(np.arccos(np.clip(_axis_vector(decided) @ chosen, -1.0, 1.0))))
+    if _decisive(second_evidence) and _axis_vector(decided) @ chosen < AGREE:
+        # its own evidence plainly says otherwise: a pose far from the anchor's, a wrong map or a misread up
+        note = (
+            f"{name} shown as the map lays it, {lean:.0f}° from its own up axis ({decided}): "
+            "a pose, a wrong map or a misread up (pass up=)"
+        )
+    elif not own_up:
+        note = f"{name} turned by the map: its own up axis ({own}) disagrees"
+    else:
+        note = ""
     R = _turn(R @ chosen, up_anchor) @ R  # stands the chosen axis up, keeps the fit's heading
     other = anchored @ R
     views = (anchored, other) if anchor == "source" else (other, anchored)
-    name = "target" if anchor == "source" else "source"
-    note = "" if own_up else f"{name} turned by the map: its own up axis ({own}) disagrees"
     return PairViews(*views, up=first_up, turned=True, own_up=own_up, fit_error=rms, note=note)
 
 
