@@ -60,7 +60,15 @@ def server(request, tmp_path_factory):
                 "target, _ = datasets.creature(3)\n"
                 "sources = [datasets.demo_pair(subdivisions=3, inflate=f).target for f in (1.3, 1.8)]\n"
                 "mw.CollectionInspector(sources, target, [np.arange(target.n_vertices)] * 2, k=20, k_source=100)"
-            )
+            ),
+            # two maps of one pair, the second with half its entries reversed
+            nbformat.v4.new_code_cell(
+                "d = datasets.demo_pair(subdivisions=3)\n"
+                "half = d.source.n_vertices // 2\n"
+                "scrambled = d.map.copy()\n"
+                "scrambled[:half] = d.map[::-1][:half]\n"
+                "mw.CompareInspector(d.source, d.target, {'demo': d.map, 'scrambled': scrambled}, k=10)"
+            ),
         ]
     )
     collection.metadata["kernelspec"] = empty.metadata["kernelspec"]
@@ -323,35 +331,101 @@ def test_marked_vertex_and_wireframe_are_drawn(page):
     pg.wait_for_timeout(1500)
 
 
-def test_collection_inspector_switches_maps(server, page):
-    """CollectionInspector on a generated collection: both views render, the bar
-    chart is there, and choosing another map shows that map's shape."""
+@pytest.fixture(scope="module")
+def collection_page(server, page):
+    """The notebook with a CollectionInspector (cell 1) and a CompareInspector (cell 2), run once."""
     front_end, url, _ = server
-    (_, baseline), *_ = page[2]
     errors = []
-    out = ARTIFACTS / front_end
     pg = _open_notebook(page[4], url.replace("quickstart", "collection"), errors)
-    try:
-        first = _shots(pg, out, "collection")
-        for shot in first:
-            covered = _shape_mask(shot).mean()
-            assert shot.std() > 10 and 0.05 < covered < 0.9, covered
-        assert pg.locator(".jupyter-widgets img").count() >= 1  # the per-map bars
-        menu = pg.locator(".jupyter-widgets select").first
-        views = {}
-        for option in ("0: creature (posed, inflated)", "1: creature (posed, inflated)"):
-            menu.select_option(label=option)
-            i = option[0]
-            pg.wait_for_function(f"() => document.body.innerText.includes('shown: map {i}')", timeout=30_000)
-            pg.wait_for_timeout(1500)
-            views[i] = _shots(pg, out, f"collection-map{i}")[0]
-        # the two sources have heads inflated 1.3x and 1.8x: their pictures differ
-        assert np.abs(views["0"] - views["1"]).mean() > 0.5
-        text = pg.locator("body").inner_text()
-        for bad in BAD_TEXT:
-            assert bad not in text
-    finally:
-        pg.close()
+    pg.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 6", timeout=120_000)
+    pg.wait_for_timeout(1500)
+    yield pg, errors, ARTIFACTS / front_end
+    pg.close()
+
+
+def _cell(pg, i):
+    return pg.locator(".jp-CodeCell").nth(i)
+
+
+def _cell_shots(cell, out, tag):
+    shots = []
+    canvases = cell.locator(".jupyter-widgets canvas")
+    for i in range(canvases.count()):
+        c = canvases.nth(i)
+        c.scroll_into_view_if_needed()
+        shots.append(png_array(c.screenshot(path=str(out / f"{tag}-{i}.png"))))
+    return shots
+
+
+def _click_in_cell(cell, name, before, out, tag):
+    """Click a cell's button, then wait (at most 60 s) until every canvas of the cell is recoloured."""
+    cell.get_by_role("button", name=name, exact=True).first.click()
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        cell.page.wait_for_timeout(700)
+        after = _cell_shots(cell, out, tag)
+        if all(_recoloured(a, b) for a, b in zip(after, before)):
+            break
+    return after
+
+
+def test_collection_inspector_switches_maps_and_shows_the_texture(page, collection_page):
+    """CollectionInspector on a generated collection: both views render, the bar
+    chart is there, choosing another map shows that map's shape, and the texture
+    view carries the target's checks to the source shown and comes back."""
+    (_, baseline), *_ = page[2]
+    pg, errors, out = collection_page
+    cell = _cell(pg, 0)
+    first = _cell_shots(cell, out, "collection")
+    assert len(first) == 2
+    for shot in first:
+        covered = _shape_mask(shot).mean()
+        assert shot.std() > 10 and 0.05 < covered < 0.9, covered
+    assert cell.locator(".jupyter-widgets img").count() >= 1  # the per-map bars
+    menu = cell.locator(".jupyter-widgets select").first
+    views = {}
+    for option in ("0: creature (posed, inflated)", "1: creature (posed, inflated)"):
+        menu.select_option(label=option)
+        i = option[0]
+        pg.wait_for_function(f"() => document.body.innerText.includes('shown: map {i}')", timeout=30_000)
+        pg.wait_for_timeout(1500)
+        views[i] = _cell_shots(cell, out, f"collection-map{i}")
+    # the two sources have heads inflated 1.3x and 1.8x: their pictures differ
+    assert np.abs(views["0"][0] - views["1"][0]).mean() > 0.5
+    texture = _click_in_cell(cell, "texture", views["1"], out, "collection-texture")
+    for a, b in zip(texture, views["1"]):
+        assert _recoloured(a, b), "the texture view did not recolour the collection's shapes"
+        assert _shape_mask(a).mean() > 0.05, "a texture view is empty"
+    back = _click_in_cell(cell, "joint", texture, out, "collection-joint")
+    for a, b in zip(back, views["1"]):
+        assert np.abs(a - b).mean() < 0.5, "the joint view did not come back"
+    text = pg.locator("body").inner_text()
+    for bad in BAD_TEXT:
+        assert bad not in text
+    assert not _serious(errors, baseline), errors
+
+
+def test_compare_inspector_texture_view_carries_one_pattern_by_each_map(page, collection_page):
+    """CompareInspector's texture view in the browser: all four canvases take the
+    per-face checks, the scrambled map's source shows other checks than the good
+    map's, and the score view comes back."""
+    (_, baseline), *_ = page[2]
+    pg, errors, out = collection_page
+    cell = _cell(pg, 1)
+    before = _cell_shots(cell, out, "compare")
+    assert len(before) == 4  # per column: source, target
+    for shot in before:
+        assert shot.std() > 10 and _shape_mask(shot).mean() > 0.05
+    start = cell.locator(".widget-toggle-buttons .mod-active").first.inner_text()
+    texture = _click_in_cell(cell, "texture", before, out, "compare-texture")
+    for a, b in zip(texture, before):
+        assert _recoloured(a, b), "the texture view did not recolour every compare canvas"
+        assert _shape_mask(a).mean() > 0.05, "a texture view is empty"
+    # the same target pattern carried by two maps: the sources' checks differ
+    assert np.abs(texture[0] - texture[2]).mean() > 0.5
+    back = _click_in_cell(cell, start, texture, out, "compare-back")
+    for a, b in zip(back, before):
+        assert np.abs(a - b).mean() < 0.5, f"the {start} view did not come back"
     assert not _serious(errors, baseline), errors
 
 
