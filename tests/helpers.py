@@ -215,6 +215,41 @@ KERNEL_IDLE_JS = """() => {
 }"""
 
 
+#: CSS selector of the notebook under test in a reused JupyterLab page (:func:`open_in_lab`).
+UNDER_TEST = "[data-under-test]"
+
+
+def lab_page(context, base, workspace):
+    """JupyterLab loaded once in a page of ``context``: open notebooks in it with
+    :func:`open_in_lab`, one after another, as a Lab user does (loading the
+    application is most of what opening a notebook's URL costs)."""
+    page = context.new_page()
+    page.goto(f"{base}/lab/workspaces/{workspace}")
+    page.wait_for_function("() => !!window.jupyterapp", timeout=60_000)
+    page.evaluate("() => window.jupyterapp.restored.then(() => true)")
+    return page
+
+
+def open_in_lab(page, path):
+    """Open the notebook at ``path`` (relative to the server's root) in a :func:`lab_page`,
+    wait until it is the current widget, and mark its node :data:`UNDER_TEST`."""
+    page.evaluate("(path) => window.jupyterapp.commands.execute('docmanager:open', {path}).then(() => true)", path)
+    page.wait_for_function(
+        "(path) => { const w = window.jupyterapp.shell.currentWidget; return !!w && !!w.context && w.context.path === path; }",
+        arg=path,
+        timeout=60_000,
+    )
+    page.evaluate("() => window.jupyterapp.shell.currentWidget.node.setAttribute('data-under-test', '1')")
+
+
+def close_in_lab(page):
+    """Close the notebook :func:`open_in_lab` opened, without a dialog (its kernel is left to the caller)."""
+    page.evaluate(
+        "() => { for (const w of window.jupyterapp.shell.widgets('main')) "
+        "if (w.node.hasAttribute('data-under-test')) { w.dispose(); return; } }"
+    )
+
+
 def require_chromium():
     """Fail (not skip) when Debian's chromium is missing: scripts/test.sh installs it."""
     import pytest

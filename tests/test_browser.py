@@ -114,9 +114,10 @@ def _record_errors(pg, errors):
     pg.on("console", lambda msg: errors.append(f"console {msg.type}: {msg.text}") if msg.type == "error" else None)
 
 
-def _open_notebook(browser, url, errors=None, height=1400):
+def _open_notebook(context, url, errors=None, height=1400):
     """Open a notebook, run all cells, wait for two canvases and an idle kernel."""
-    pg = browser.new_page(viewport={"width": 1400, "height": height})
+    pg = context.new_page()
+    pg.set_viewport_size({"width": 1400, "height": height})
     if errors is not None:
         _record_errors(pg, errors)
     pg.goto(url)
@@ -139,20 +140,22 @@ def page(server):
     errors = []
     with sync_playwright() as p:
         browser = launch_chromium(p)
+        # one context for the module's pages: they share the HTTP cache (scripts fetched once)
+        context = browser.new_context()
         # Notebook 7.6 raises "Cannot read properties of undefined (reading
         # 'schema')" on every page, an empty notebook included; what the front end
         # reports on a widget-free notebook is its own and is subtracted below.
         baseline = []
-        pg = browser.new_page()
+        pg = context.new_page()
         _record_errors(pg, baseline)
         pg.goto(baseline_url)
         pg.wait_for_function(KERNEL_IDLE_JS, timeout=120_000)
         pg.wait_for_timeout(2000)
         pg.close()
         errors.append(("baseline", set(baseline)))
-        pg = _open_notebook(browser, url, errors, height=1600)
+        pg = _open_notebook(context, url, errors, height=1600)
         pg.screenshot(path=str(out / "page.png"), full_page=True)
-        yield front_end, pg, errors, out, browser
+        yield front_end, pg, errors, out, context
         browser.close()
 
 
@@ -432,9 +435,9 @@ def test_compare_inspector_texture_view_carries_one_pattern_by_each_map(page, co
 def test_real_pair_renders(server, page, data):
     """The tiny lion -> cat pair from MAPWIDGET_DATA, read from files, in the same front end."""
     front_end, url, _ = server
-    browser = page[4]
+    context = page[4]
     out = ARTIFACTS / front_end
-    pg = _open_notebook(browser, url.replace("quickstart", "real_pair"))
+    pg = _open_notebook(context, url.replace("quickstart", "real_pair"))
     shots = _shots(pg, out, "real-pair")
     text = pg.locator("body").inner_text()
     pg.close()

@@ -19,8 +19,12 @@ import pytest
 
 from helpers import (
     KERNEL_IDLE_JS,
+    UNDER_TEST,
+    close_in_lab,
     data_dir,
+    lab_page,
     launch_chromium,
+    open_in_lab,
     png_array,
     require_chromium,
     session_cache,
@@ -78,18 +82,15 @@ def server(request, tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def browser():
+def context():
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
         b = launch_chromium(p)
-        yield b
+        # one context for the module: its pages share the HTTP cache, so the front end's
+        # scripts are fetched and compiled once, not once per notebook
+        yield b.new_context(viewport={"width": 1400, "height": 1200})
         b.close()
-
-
-def _url(base, front_end, name):
-    stem = Path(name).stem
-    return f"{base}/lab/workspaces/{stem}/tree/{name}" if front_end == "lab" else f"{base}/notebooks/{name}"
 
 
 _CELLS_JS = """() => {
@@ -101,11 +102,45 @@ _CELLS_JS = """() => {
 }"""
 
 
-def _run_all(browser, url, dialogs, timeout=600):
-    """Open a notebook, Run All, and wait until every code cell has run and the kernel is idle."""
-    page = browser.new_page(viewport={"width": 1400, "height": 1200})
+@pytest.fixture(scope="module")
+def lab(server, context):
+    """JupyterLab loaded once for its server, the tutorials opened in it one after
+    another (:func:`helpers.lab_page`), with the dialogs it shows; None for Notebook 7."""
+    front_end, base, _ = server
+    if front_end != "lab":
+        yield None
+        return
+    page = lab_page(context, base, "run")
+    page.dialogs = []
+    page.on("dialog", lambda dialog: (page.dialogs.append(dialog.message), dialog.dismiss()))
+    yield page
+    page.close()
+
+
+def _open(context, lab, base, name, dialogs):
+    """The page showing notebook ``name`` and the CSS scope of that notebook on it."""
+    if lab is not None:
+        lab.dialogs = dialogs
+        open_in_lab(lab, name)
+        return lab, UNDER_TEST
+    page = context.new_page()
     page.on("dialog", lambda dialog: (dialogs.append(dialog.message), dialog.dismiss()))
-    page.goto(url)
+    page.goto(f"{base}/notebooks/{name}")
+    return page, "body"
+
+
+def _close(page, lab):
+    if lab is None:
+        page.close()
+    else:
+        close_in_lab(page)
+
+
+def _run_all(context, lab, base, name, dialogs, timeout=600):
+    """Open a notebook, Run All, and wait until every code cell has run and the kernel is idle.
+
+    Returns the page, the CSS scope of the notebook on it and its code cells."""
+    page, scope = _open(context, lab, base, name, dialogs)
     page.wait_for_function(KERNEL_IDLE_JS, timeout=120_000)
     page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
     deadline = time.time() + timeout
@@ -115,17 +150,29 @@ def _run_all(browser, url, dialogs, timeout=600):
         if all(c["count"] for c in cells) and page.evaluate(KERNEL_IDLE_JS):
             break
     page.wait_for_timeout(1500)  # let WebGL draw
-    return page, page.evaluate(_CELLS_JS)
+    return page, scope, page.evaluate(_CELLS_JS)
+
+
+def _drawn(page, canvas, timeout=5.0):
+    """A screenshot of ``canvas`` scrolled into view, taken again (every 0.3 s, at most
+    ``timeout`` seconds) while it is blank: WebGL draws a canvas shortly after it appears."""
+    canvas.scroll_into_view_if_needed()
+    deadline = time.time() + timeout
+    shot = png_array(canvas.screenshot())
+    while shot.std() <= 10 and time.time() < deadline:
+        page.wait_for_timeout(300)
+        shot = png_array(canvas.screenshot())
+    return shot
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
-def test_notebook_runs_clean_in_the_browser(server, browser, path):
+def test_notebook_runs_clean_in_the_browser(server, context, lab, path):
     front_end, base, _ = server
     nb = nbformat.read(path, as_version=4)
     if nb.metadata.get("mapwidget", {}).get("needs_data") and data_dir() is None:
         pytest.fail(f"{path.name} needs the shared data: export MAPWIDGET_DATA=../shared/data")
     dialogs = []
-    page, cells = _run_all(browser, _url(base, front_end, path.name), dialogs)
+    page, scope, cells = _run_all(context, lab, base, path.name, dialogs)
     try:
         assert all(c["count"] for c in cells), f"{path.name}: not every cell ran in {front_end}"
         errors = [o for c in cells for o in c["outputs"] if o["output_type"] == "error"]
@@ -133,47 +180,43 @@ def test_notebook_runs_clean_in_the_browser(server, browser, path):
         streams = [o for c in cells for o in c["outputs"] if o["output_type"] == "stream" and o["name"] == "stderr"]
         blank = [o for o in streams if not "".join(o["text"]).strip()]
         assert not blank, f"{path.name}: {len(blank)} empty stderr box(es) in {front_end}"
-        boxes = page.evaluate(
-            "() => Array.from(document.querySelectorAll('[data-mime-type=\"application/vnd.jupyter.stderr\"]'))"
-            ".map(e => e.innerText.trim())"
-        )
-        assert "" not in boxes, f"{path.name}: an empty pink box is on the page in {front_end}"
-        text = page.inner_text("body")
+        boxes = page.locator(f'{scope} [data-mime-type="application/vnd.jupyter.stderr"]').all_inner_texts()
+        assert "" not in [b.strip() for b in boxes], f"{path.name}: an empty pink box is on the page in {front_end}"
+        text = page.inner_text(scope)
         assert "Error displaying widget" not in text and "Failed to load model class" not in text
-        canvases = page.locator(".jupyter-widgets canvas")
+        canvases = page.locator(f"{scope} .jupyter-widgets canvas")
         for i in range(canvases.count()):
-            canvas = canvases.nth(i)
-            canvas.scroll_into_view_if_needed()
-            page.wait_for_timeout(300)
-            shot = png_array(canvas.screenshot())
-            assert shot.std() > 10, f"{path.name}: 3D canvas {i} is blank in {front_end}"
+            assert _drawn(page, canvases.nth(i)).std() > 10, f"{path.name}: 3D canvas {i} is blank in {front_end}"
         assert not dialogs
     finally:
-        page.close()
+        _close(page, lab)
         shutdown_kernels(base)  # a finished tutorial's kernel need not hold its memory and threads
 
 
-def test_names_from_files_stay_text(server, browser):
+def test_names_from_files_stay_text(server, context, lab):
     front_end, base, root = server
     dialogs = []
-    page, cells = _run_all(browser, _url(base, front_end, "xss.ipynb"), dialogs, timeout=300)
+    page, scope, cells = _run_all(context, lab, base, "xss.ipynb", dialogs, timeout=300)
     try:
         assert all(c["count"] for c in cells)
         assert not [o for c in cells for o in c["outputs"] if o["output_type"] == "error"]
-        page.wait_for_function("() => document.querySelectorAll('.jupyter-widgets canvas').length >= 2")
+        page.wait_for_function(
+            "(scope) => document.querySelectorAll(scope + ' .jupyter-widgets canvas').length >= 2", arg=scope
+        )
         page.wait_for_timeout(1500)
-        text = page.inner_text(".jp-OutputArea")
+        text = page.inner_text(f"{scope} .jp-OutputArea")
         assert PAYLOAD in text  # the title reads as written
-        assert page.locator(".jp-OutputArea img[src='x']").count() == 0  # and made no element
+        assert page.locator(f"{scope} .jp-OutputArea img[src='x']").count() == 0  # and made no element
         assert not dialogs, dialogs
     finally:
-        page.close()
+        _close(page, lab)
+        shutdown_kernels(base)
     # the exported page, offline from file://
     html_file = root / "xss.html"
     assert html_file.exists()
-    context = browser.new_context()
-    context.route("**/*", lambda route: route.continue_() if route.request.url.startswith("file:") else route.abort())
-    page = context.new_page()
+    offline = context.browser.new_context()  # a context of its own, with no network
+    offline.route("**/*", lambda route: route.continue_() if route.request.url.startswith("file:") else route.abort())
+    page = offline.new_page()
     page.on("dialog", lambda dialog: (dialogs.append(dialog.message), dialog.dismiss()))
     try:
         page.goto(html_file.as_uri())
@@ -184,4 +227,4 @@ def test_names_from_files_stay_text(server, browser):
         shot = png_array(page.locator("#canvas-source").screenshot())
         assert shot.std() > 10
     finally:
-        context.close()
+        offline.close()

@@ -11,7 +11,17 @@ from pathlib import Path
 
 import pytest
 
-from helpers import launch_chromium, require_chromium, session_cache, start_jupyter, stop_jupyter
+from helpers import (
+    UNDER_TEST,
+    close_in_lab,
+    lab_page,
+    launch_chromium,
+    open_in_lab,
+    require_chromium,
+    session_cache,
+    start_jupyter,
+    stop_jupyter,
+)
 
 pytestmark = pytest.mark.ui
 
@@ -41,38 +51,58 @@ def server(request, tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def browser():
+def context():
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
         b = launch_chromium(p)
-        yield b
+        # one context for the module: its pages share the HTTP cache, so the front end's
+        # scripts are fetched and compiled once, not once per notebook
+        context = b.new_context(viewport={"width": 1300, "height": 1000})
+        yield context
         b.close()
 
 
+@pytest.fixture(scope="module")
+def lab(server, context):
+    """JupyterLab loaded once for its server (:func:`helpers.lab_page`); None for Notebook 7."""
+    front_end, base = server
+    if front_end != "lab":
+        yield None
+        return
+    page = lab_page(context, base, "static")
+    yield page
+    page.close()
+
+
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
-def test_committed_notebook_shows_its_pictures_unrun(server, browser, path):
+def test_committed_notebook_shows_its_pictures_unrun(server, context, lab, path):
     front_end, base = server
     expected, widgets = _pictures(path)
-    if front_end == "lab":
-        url = f"{base}/lab/workspaces/{path.stem}/tree/{path.name}"
+    if lab is None:
+        page = context.new_page()
+        page.goto(f"{base}/notebooks/{path.name}")
+        scope = "body"
     else:
-        url = f"{base}/notebooks/{path.name}"
-    page = browser.new_page(viewport={"width": 1300, "height": 1000})
+        page = lab
+        open_in_lab(page, path.name)
+        scope = UNDER_TEST  # the notebook just opened
     try:
-        page.goto(url)
-        images = page.locator(".jp-OutputArea-output img")
+        images = page.locator(f"{scope} .jp-OutputArea-output img")
         deadline = time.time() + 60
         while images.count() < expected and time.time() < deadline:
             page.wait_for_timeout(500)
         page.wait_for_timeout(1000)  # the widget renderer has had its chance to replace the picture
-        text = page.inner_text("body")
+        text = page.inner_text(scope)
         assert "Error displaying widget" not in text and "model not found" not in text
         # every picture is there, the inspectors' ones included (no kernel has made their models)
         assert images.count() == expected, (front_end, path.name, images.count(), expected, widgets)
         assert not _kernels(base), "opening the notebook started a kernel"
     finally:
-        page.close()
+        if lab is None:
+            page.close()
+        else:
+            close_in_lab(page)
 
 
 def _kernels(base):
