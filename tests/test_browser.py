@@ -262,14 +262,41 @@ def test_texture_view_draws_per_face_checks_and_goes_back(page):
     assert not _serious(errors[1:], baseline), _serious(errors[1:], baseline)
 
 
-def _drag(pg, canvas, dx=90):
+def _drag(pg, canvas, dx=90, dy=10):
     box = canvas.bounding_box()
     x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
     pg.mouse.move(x, y)
     pg.mouse.down()
-    pg.mouse.move(x + dx, y + 10, steps=10)
+    pg.mouse.move(x + dx, y + dy, steps=10)
     pg.mouse.up()
     pg.wait_for_timeout(1500)
+
+
+def _edges_touched(shot, band=2):
+    """The canvas edges (top, bottom, left, right) that shape pixels reach."""
+    # the screenshot of a canvas at a fractional offset can take one row of the page below it
+    m = _shape_mask(shot)[: CANVAS[1], : CANVAS[0]]
+    edges = {"top": m[:band], "bottom": m[-band:], "left": m[:, :band], "right": m[:, -band:]}
+    return [name for name, strip in edges.items() if strip.any()]
+
+
+def test_shapes_stay_in_their_canvases_whichever_way_they_are_turned(page):
+    """Framing (#19): each shape fits its canvas at every rotation. The source view is
+    dragged four ways (the cameras are linked, so both turn); no shape pixel reaches
+    an edge of either canvas, and both shapes are still seen."""
+    _, pg, _, out, _ = page
+    canvases = _canvases(pg)
+    canvases.nth(0).scroll_into_view_if_needed()
+    shots = _shots(pg, out, "framed-start")
+    for i, (dx, dy) in enumerate([(0, 0), (160, 0), (0, 140), (-220, 70), (90, -220)]):
+        if dx or dy:
+            before = shots
+            _drag(pg, canvases.nth(0), dx, dy)
+            shots = _shots(pg, out, f"framed-{i}")
+            assert all(_recoloured(a, b) for a, b in zip(shots, before)), f"drag {i} did not turn both views"
+        for side, shot in zip(("source", "target"), shots):
+            assert _shape_mask(shot).mean() > 0.05, f"the {side} view is empty after drag {i}"
+            assert not _edges_touched(shot), f"the {side} reaches the {_edges_touched(shot)} edge(s) after drag {i}"
 
 
 def test_linked_cameras_move_together_and_unlink(page):
