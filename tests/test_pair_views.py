@@ -96,12 +96,13 @@ def real(data):
 
 def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
     """Every map with mean error < 0.2 √area (or no truth: camel, identities of poses)."""
-    wrong, silent, checked = [], [], 0
+    wrong, silent, checked, upright = [], [], 0, 0
     for name, s, g, t, up, err in real:
         if err is not None and err >= 0.2:
             continue
         checked += 1
         views = pair_views(s, g, t)
+        upright += (views[0] @ up)[1] >= AGREE_ON_SCREEN
         if _agreement(views, up, up) < AGREE_ON_SCREEN:
             wrong.append(name)
             silent += [name] if not views.note else []
@@ -111,6 +112,9 @@ def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
             assert (views[0] @ up)[1] > AGREE_ON_SCREEN, name
             assert views.note.startswith("target shown as the map lays it, 90° from its own up axis (+y)"), views.note
     assert checked >= 100, checked
+    # the source itself stands upright on screen for 106 of the 117: its own evidence where
+    # it is decisive, else pooled in the fit's frame (own evidence alone: 100; always pooled: 104)
+    assert upright >= 106, upright
     # every TOSCA, non-isometric and camel map agrees; the misses are the listed poses
     assert all(n.startswith("sumner") for n in wrong), wrong
     posed = {n.split()[1].replace("-00->", "-").replace("->00", "") for n in wrong}
