@@ -103,9 +103,12 @@ def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
         checked += 1
         views = pair_views(s, g, t)
         upright += (views[0] @ up)[1] >= AGREE_ON_SCREEN
-        if _agreement(views, up, up) < AGREE_ON_SCREEN:
+        agreement = _agreement(views, up, up)
+        if agreement < AGREE_ON_SCREEN:
             wrong.append(name)
             silent += [name] if not views.note else []
+            # never silently upside down: a picture that says nothing leans the target sideways at worst
+            assert views.note or agreement > -0.5, (name, agreement)
         posed = name.split()[-1].replace("-00->", "-").replace("->00", "")
         if posed in REARING_POSES:
             # the anchor stands on its own, decisive up, not on evidence pooled from the other shape
