@@ -323,14 +323,16 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
        fit lays within 26° of an anchor axis (cosine ≥ :data:`MATCH`) adds its
        evidence to that axis: evidence pooled in one frame, never file axes
        pooled blindly.
-    3. The other shape stands on its own up axis when its own evidence is
-       decisive; when the fit then leans it more than 78° (cosine <
-       :data:`AGREE`) the note says by how much. Otherwise it stands on the
-       file axis the fit lays on the anchor's up, or on its own axis if the
-       fit puts that within 78° of the anchor's up and it gives at least as
-       much ground as the fit's up: files are written upright, and the
-       remaining tilt is pose. Otherwise its own axis was misread (or the file
-       is turned) and the fit decides its up; the note says so.
+    3. The other shape stands on the file axis the fit lays on the anchor's
+       up, or on its own axis if the fit puts that within 78° of the anchor's
+       up (cosine ≥ :data:`AGREE`) and it gives at least as much ground as the
+       fit's up: files are written upright, and the remaining tilt is pose.
+       Otherwise its own axis was misread (or the file is turned) and the fit
+       decides its up; the note says so. When its own evidence is decisive and
+       the axis it is stood on lies more than 78° from it, the note says by
+       how much ("shown as the map lays it, 90° from its own up axis"): a pose
+       far from the anchor's (a rearing cat beside a standing one), a wrong
+       map, or a misread up.
     4. The fit turns it about its up axis to face the way the anchor faces.
     5. A map too inconsistent to fit (kept pairs farther apart than
        :data:`FIT_LIMIT` after the fit) leaves the other shape in its own
@@ -412,9 +414,9 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
     chosen = own_vector if own_up else fitted_up
     name = "target" if anchor == "source" else "source"
     decided = _decide(second_evidence)
-    lean = float(np.degrees(np.arccos(np.clip(_axis_vector(decided) @ chosen, -1.0, 1.0))))
     if _decisive(second_evidence) and _axis_vector(decided) @ chosen < AGREE:
         # its own evidence plainly says otherwise: a pose far from the anchor's, a wrong map or a misread up
+        lean = float(np.degrees(np.arccos(np.clip(_axis_vector(decided) @ chosen, -1.0, 1.0))))
         note = (
             f"{name} shown as the map lays it, {lean:.0f}° from its own up axis ({decided}): "
             "a pose, a wrong map or a misread up (pass up=)"
