@@ -9,8 +9,10 @@ For each shift this times, in one run, on the same LU:
   (ARPACK, standard form, ``BAND_TOL``), factorisation included;
 - ``lanczos-full``: single-vector Lanczos, no restart, full re-orthogonalisation
   (classical Gram–Schmidt twice);
-- ``lanczos-partial``: the same with partial re-orthogonalisation (Simon 1984:
-  re-orthogonalise only when the estimated loss of orthogonality passes √ε, and
+- ``lanczos-dgks``: the same, the second Gram–Schmidt pass only when the first
+  shrank the vector below 0.717 of its norm (Daniel–Gragg–Kaufman–Stewart, as ARPACK);
+- ``lanczos-partial``: the same Lanczos with partial re-orthogonalisation (Simon
+  1984: re-orthogonalise only when the estimated loss of orthogonality passes √ε, and
   the step after), then Rayleigh–Ritz on the Ritz vectors;
 - ``block-4``: block Lanczos with 4 vectors a step, full re-orthogonalisation.
 
@@ -91,7 +93,8 @@ class Band:
         return S[:, idx], self.sigma + 1.0 / th[idx], maybe
 
 
-def lanczos(band, v0, k, partial):
+def lanczos(band, v0, k, mode):
+    partial = mode == "partial"
     n = v0.size
     V = np.empty((n, MAX_SOLVES + 1), order="F")
     T = np.zeros((MAX_SOLVES + 1, MAX_SOLVES + 1))
@@ -120,7 +123,9 @@ def lanczos(band, v0, k, partial):
         if reorth:
             for _ in range(2):
                 w -= V[:, : j + 1] @ (V[:, : j + 1].T @ w)
-            b = np.linalg.norm(w)
+                before, b = b, np.linalg.norm(w)
+                if mode == "dgks" and b > 0.717 * before:
+                    break  # DGKS: a second pass only when the first removed much of w
             new[: j + 1] = EPS
             again = partial and not again
         new[j + 1] = 1.0
@@ -178,7 +183,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--mesh", default="david0")
     p.add_argument("--band", type=int, default=solvers.BAND_SIZE)
-    p.add_argument("--shifts", type=float, nargs="+", default=[12.0, 80.0, 150.0, 250.0])
+    p.add_argument("--shifts", type=float, nargs="+", default=[12.5, 80.0, 150.0, 250.0])
     args = p.parse_args(argv)
     W, mass = _problem(args.mesh)
     n, k = W.shape[0], args.band
@@ -192,8 +197,9 @@ def main(argv=None):
         base = time.perf_counter() - start
         print(f"σ = 4π·{shift:g}: arpack {base:.2f} s")
         methods = {
-            "lanczos-full": lambda band: lanczos(band, solvers._start_vector(n) * band.root, k, partial=False),
-            "lanczos-partial": lambda band: lanczos(band, solvers._start_vector(n) * band.root, k, partial=True),
+            "lanczos-full": lambda band: lanczos(band, solvers._start_vector(n) * band.root, k, "full"),
+            "lanczos-dgks": lambda band: lanczos(band, solvers._start_vector(n) * band.root, k, "dgks"),
+            "lanczos-partial": lambda band: lanczos(band, solvers._start_vector(n) * band.root, k, "partial"),
             "block-4": lambda band: block_lanczos(
                 band,
                 band.root[:, None]
