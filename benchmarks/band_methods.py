@@ -14,6 +14,9 @@ For each shift this times, in one run, on the same LU:
 - ``lanczos-partial``: the same Lanczos with partial re-orthogonalisation (Simon
   1984: re-orthogonalise only when the estimated loss of orthogonality passes √ε, and
   the step after), then Rayleigh–Ritz on the Ritz vectors;
+- ``dgks+purify``, ``partial+purify``: those two, with one more shift-invert
+  step on the Ritz vectors (one block solve) and a Rayleigh–Ritz, which damps
+  the round-off the basis left in the far part of the spectrum;
 - ``block-4``: block Lanczos with 4 vectors a step, full re-orthogonalisation.
 
 Each numpy method stops when its pairs pass the solver's own check,
@@ -85,15 +88,15 @@ class Band:
         lam, U = np.linalg.eigh(Y.T @ self.standard(Y))
         return lam, Y @ U
 
-    def ritz_check(self, T, m, last, k):
+    def ritz_check(self, T, m, last, k, tol=1e-10):
         """The k Ritz vectors (of T) of largest |θ|, their λ = σ + 1/θ, and whether Lanczos' estimate says they may pass."""
         th, S = np.linalg.eigh(T[:m, :m])
         idx = np.argsort(-np.abs(th), kind="stable")[:k]
-        maybe = np.all(np.linalg.norm(last @ S[m - last.shape[1] : m, idx], axis=0) <= 1e-10 * np.abs(th[idx]))
+        maybe = np.all(np.linalg.norm(last @ S[m - last.shape[1] : m, idx], axis=0) <= tol * np.abs(th[idx]))
         return S[:, idx], self.sigma + 1.0 / th[idx], maybe
 
 
-def lanczos(band, v0, k, mode):
+def lanczos(band, v0, k, mode, purify=False, tol=1e-10):
     partial = mode == "partial"
     n = v0.size
     V = np.empty((n, MAX_SOLVES + 1), order="F")
@@ -134,13 +137,17 @@ def lanczos(band, v0, k, mode):
         V[:, j + 1] = w / b
         m = j + 1
         if m >= wait:
-            S, lam, maybe = band.ritz_check(T, m, np.array([[b]]), k)
+            S, lam, maybe = band.ritz_check(T, m, np.array([[b]]), k, tol)
             wait = m + 2
             if maybe:
                 wait = m + 10  # a failed check costs a Rayleigh–Ritz: not again at once
                 Y = V[:, :m] @ S
-                # semi-orthogonal vectors need a Rayleigh–Ritz to come out orthonormal
-                lam, X = band.rayleigh_ritz(Y) if partial else (lam, Y)
+                if purify:
+                    # one more shift-invert step damps the round-off that the basis
+                    # left in the far (high-frequency) part of the spectrum
+                    Y = band.opinv(Y)
+                # semi-orthogonal or purified vectors need a Rayleigh–Ritz to come out orthonormal
+                lam, X = band.rayleigh_ritz(Y) if partial or purify else (lam, Y)
                 if band.passes(lam, X):
                     return lam
     return None
@@ -200,6 +207,10 @@ def main(argv=None):
             "lanczos-full": lambda band: lanczos(band, solvers._start_vector(n) * band.root, k, "full"),
             "lanczos-dgks": lambda band: lanczos(band, solvers._start_vector(n) * band.root, k, "dgks"),
             "lanczos-partial": lambda band: lanczos(band, solvers._start_vector(n) * band.root, k, "partial"),
+            "dgks+purify": lambda band: lanczos(band, solvers._start_vector(n) * band.root, k, "dgks", purify=True),
+            "partial+purify": lambda band: lanczos(
+                band, solvers._start_vector(n) * band.root, k, "partial", purify=True
+            ),
             "block-4": lambda band: block_lanczos(
                 band,
                 band.root[:, None]
