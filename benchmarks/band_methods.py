@@ -197,6 +197,9 @@ def main(argv=None):
     print(
         f"# {time.strftime('%Y-%m-%d')} {args.mesh} ({n} vertices), band {k}; ratio = arpack seconds / method seconds"
     )
+    # an untimed band first: the first call pays for loading ARPACK and touching memory
+    solvers._eigsh_band(W, mass, k, 4.0 * np.pi * args.shifts[0])
+    lanczos(Band(W, mass, 4.0 * np.pi * args.shifts[0]), solvers._start_vector(n) * np.sqrt(mass), k, "full")
     for shift in args.shifts:
         sigma = 4.0 * np.pi * shift
         start = time.perf_counter()
