@@ -35,25 +35,14 @@ eigenvalue at σ). Needs the real meshes: MAPWIDGET_DATA (default ../shared/data
 from __future__ import annotations
 
 import argparse
-import os
 import time
-from pathlib import Path
 
 import numpy as np
 import scipy.linalg as la
+from eigensolver import _problem  # the same problem as the solver benchmark (benchmarks/ is on the path)
 
-HERE = Path(__file__).resolve().parent
 EPS = np.finfo(float).eps
 MAX_SOLVES = 300
-
-
-def _problem(mesh):
-    import mapwidget as mw
-
-    shape = mw.load_shape(
-        Path(os.environ.get("MAPWIDGET_DATA", HERE.parent.parent / "shared" / "data")) / "large" / f"{mesh}.off"
-    )
-    return shape.stiffness.tocsr(), shape.voronoi_mass / shape.voronoi_mass.sum()
 
 
 class Band:
@@ -88,15 +77,15 @@ class Band:
         lam, U = np.linalg.eigh(Y.T @ self.standard(Y))
         return lam, Y @ U
 
-    def ritz_check(self, T, m, last, k, tol=1e-10):
+    def ritz_check(self, T, m, last, k):
         """The k Ritz vectors (of T) of largest |θ|, their λ = σ + 1/θ, and whether Lanczos' estimate says they may pass."""
         th, S = np.linalg.eigh(T[:m, :m])
         idx = np.argsort(-np.abs(th), kind="stable")[:k]
-        maybe = np.all(np.linalg.norm(last @ S[m - last.shape[1] : m, idx], axis=0) <= tol * np.abs(th[idx]))
+        maybe = np.all(np.linalg.norm(last @ S[m - last.shape[1] : m, idx], axis=0) <= 1e-10 * np.abs(th[idx]))
         return S[:, idx], self.sigma + 1.0 / th[idx], maybe
 
 
-def lanczos(band, v0, k, mode, purify=False, tol=1e-10):
+def lanczos(band, v0, k, mode, purify=False):
     partial = mode == "partial"
     n = v0.size
     V = np.empty((n, MAX_SOLVES + 1), order="F")
@@ -137,7 +126,7 @@ def lanczos(band, v0, k, mode, purify=False, tol=1e-10):
         V[:, j + 1] = w / b
         m = j + 1
         if m >= wait:
-            S, lam, maybe = band.ritz_check(T, m, np.array([[b]]), k, tol)
+            S, lam, maybe = band.ritz_check(T, m, np.array([[b]]), k)
             wait = m + 2
             if maybe:
                 wait = m + 10  # a failed check costs a Rayleigh–Ritz: not again at once

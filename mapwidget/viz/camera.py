@@ -149,16 +149,20 @@ def up_axis(*shapes) -> str:
     return _decide(evidence)
 
 
+def _widest(evidence, axis) -> float:
+    """The widest ground contact along ``axis`` ("y" or "z"), either sign."""
+    return max(evidence["+" + axis][0], evidence["-" + axis][0])
+
+
 def _decisive(evidence) -> bool:
     """True when one axis' ground contact is :data:`DECISIVE` times the other's (see :func:`pair_views`)."""
-    y = max(evidence["+y"][0], evidence["-y"][0])
-    z = max(evidence["+z"][0], evidence["-z"][0])
+    y, z = _widest(evidence, "y"), _widest(evidence, "z")
     return max(y, z) >= DECISIVE * min(y, z)
 
 
 def _decide(evidence) -> str:
     """The up axis from contact evidence {axis: (contact, height)} (see :func:`up_axis`)."""
-    axis = max("yz", key=lambda a: max(evidence["+" + a][0], evidence["-" + a][0]))
+    axis = max("yz", key=lambda a: _widest(evidence, a))
     plus, minus = evidence["+" + axis][0], evidence["-" + axis][0]
     if max(plus, minus) > SIGN_MARGIN * min(plus, minus):
         return ("+" if plus >= minus else "-") + axis

@@ -103,7 +103,7 @@ class Paint:
 
     def colors(self) -> tuple[np.ndarray, np.ndarray]:
         """``(source_rgb, target_rgb)``, (n, 3) float32 in [0, 1]."""
-        return self._rgb(self.source, self.source_rgb), self._rgb(self.target, self.target_rgb)
+        return self._vertex_rgb("source"), self._vertex_rgb("target")
 
     @property
     def faceted(self) -> bool:
@@ -121,13 +121,12 @@ class Paint:
         if side not in ("source", "target"):
             raise ValueError(f"side must be 'source' or 'target', got {side!r}")
         faces = self.source_face_rgb if side == "source" else self.target_face_rgb
-        if faces is not None and self.faceted:
+        if faces is not None and self.faceted:  # faces is not None: for the type checker
             return faces, True
-        if side == "source":
-            return self._rgb(self.source, self.source_rgb), False
-        return self._rgb(self.target, self.target_rgb), False
+        return self._vertex_rgb(side), False
 
-    def _rgb(self, values, rgb):
+    def _vertex_rgb(self, side):
+        values, rgb = (self.source, self.source_rgb) if side == "source" else (self.target, self.target_rgb)
         if rgb is not None:
             return rgb
         assert values is not None and self.range is not None
