@@ -250,6 +250,31 @@ def close_in_lab(page):
     )
 
 
+def open_notebook(context, lab, base, name, on_dialog=None):
+    """Open notebook ``name`` for a test: in the reused JupyterLab page ``lab``
+    (:func:`open_in_lab`), or, when ``lab`` is None, in a new Notebook 7 page of
+    ``context`` (``on_dialog`` then watches its dialogs from the start).
+
+    Returns the page and the CSS scope of the notebook on it; :func:`close_notebook` closes it.
+    """
+    if lab is not None:
+        open_in_lab(lab, name)
+        return lab, UNDER_TEST
+    page = context.new_page()
+    if on_dialog is not None:
+        page.on("dialog", on_dialog)
+    page.goto(f"{base}/notebooks/{name}")
+    return page, "body"
+
+
+def close_notebook(page, lab):
+    """Close what :func:`open_notebook` opened (the notebook in JupyterLab, the page in Notebook 7)."""
+    if lab is None:
+        page.close()
+    else:
+        close_in_lab(page)
+
+
 def require_chromium():
     """Fail (not skip) when Debian's chromium is missing: scripts/test.sh installs it."""
     import pytest

@@ -19,12 +19,11 @@ import pytest
 
 from helpers import (
     KERNEL_IDLE_JS,
-    UNDER_TEST,
-    close_in_lab,
+    close_notebook,
     data_dir,
     lab_page,
     launch_chromium,
-    open_in_lab,
+    open_notebook,
     png_array,
     require_chromium,
     session_cache,
@@ -117,30 +116,15 @@ def lab(server, context):
     page.close()
 
 
-def _open(context, lab, base, name, dialogs):
-    """The page showing notebook ``name`` and the CSS scope of that notebook on it."""
-    if lab is not None:
-        lab.dialogs = dialogs
-        open_in_lab(lab, name)
-        return lab, UNDER_TEST
-    page = context.new_page()
-    page.on("dialog", lambda dialog: (dialogs.append(dialog.message), dialog.dismiss()))
-    page.goto(f"{base}/notebooks/{name}")
-    return page, "body"
-
-
-def _close(page, lab):
-    if lab is None:
-        page.close()
-    else:
-        close_in_lab(page)
-
-
 def _run_all(context, lab, base, name, dialogs, timeout=600):
     """Open a notebook, Run All, and wait until every code cell has run and the kernel is idle.
 
     Returns the page, the CSS scope of the notebook on it and its code cells."""
-    page, scope = _open(context, lab, base, name, dialogs)
+    if lab is not None:
+        lab.dialogs = dialogs
+    page, scope = open_notebook(
+        context, lab, base, name, on_dialog=lambda dialog: (dialogs.append(dialog.message), dialog.dismiss())
+    )
     page.wait_for_function(KERNEL_IDLE_JS, timeout=120_000)
     page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
     deadline = time.time() + timeout
@@ -189,7 +173,7 @@ def test_notebook_runs_clean_in_the_browser(server, context, lab, path):
             assert _drawn(page, canvases.nth(i)).std() > 10, f"{path.name}: 3D canvas {i} is blank in {front_end}"
         assert not dialogs
     finally:
-        _close(page, lab)
+        close_notebook(page, lab)
         shutdown_kernels(base)  # a finished tutorial's kernel need not hold its memory and threads
 
 
@@ -209,7 +193,7 @@ def test_names_from_files_stay_text(server, context, lab):
         assert page.locator(f"{scope} .jp-OutputArea img[src='x']").count() == 0  # and made no element
         assert not dialogs, dialogs
     finally:
-        _close(page, lab)
+        close_notebook(page, lab)
         shutdown_kernels(base)
     # the exported page, offline from file://
     html_file = root / "xss.html"

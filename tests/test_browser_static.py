@@ -12,11 +12,10 @@ from pathlib import Path
 import pytest
 
 from helpers import (
-    UNDER_TEST,
-    close_in_lab,
+    close_notebook,
     lab_page,
     launch_chromium,
-    open_in_lab,
+    open_notebook,
     require_chromium,
     session_cache,
     start_jupyter,
@@ -79,14 +78,7 @@ def lab(server, context):
 def test_committed_notebook_shows_its_pictures_unrun(server, context, lab, path):
     front_end, base = server
     expected, widgets = _pictures(path)
-    if lab is None:
-        page = context.new_page()
-        page.goto(f"{base}/notebooks/{path.name}")
-        scope = "body"
-    else:
-        page = lab
-        open_in_lab(page, path.name)
-        scope = UNDER_TEST  # the notebook just opened
+    page, scope = open_notebook(context, lab, base, path.name)
     try:
         images = page.locator(f"{scope} .jp-OutputArea-output img")
         deadline = time.time() + 60
@@ -99,10 +91,7 @@ def test_committed_notebook_shows_its_pictures_unrun(server, context, lab, path)
         assert images.count() == expected, (front_end, path.name, images.count(), expected, widgets)
         assert not _kernels(base), "opening the notebook started a kernel"
     finally:
-        if lab is None:
-            page.close()
-        else:
-            close_in_lab(page)
+        close_notebook(page, lab)
 
 
 def _kernels(base):
