@@ -163,15 +163,25 @@ def _canvases(pg):
     return pg.locator(".jupyter-widgets canvas")
 
 
-def _shots(pg, out, tag):
-    canvases = _canvases(pg)
+def _snap(canvases, names, out):
+    """Screenshots of the first ``len(names)`` canvases, each saved as ``out/<name>.png``."""
     shots = []
-    for i in range(2):
+    for i, name in enumerate(names):
         c = canvases.nth(i)
         c.scroll_into_view_if_needed()
-        png = c.screenshot(path=str(out / f"{tag}-{'source' if i == 0 else 'target'}.png"))
-        shots.append(png_array(png))
+        shots.append(png_array(c.screenshot(path=str(out / f"{name}.png"))))
     return shots
+
+
+def _shots(pg, out, tag):
+    """The page's source and target canvases."""
+    return _snap(_canvases(pg), [f"{tag}-source", f"{tag}-target"], out)
+
+
+def _cell_shots(cell, out, tag):
+    """Every canvas of one notebook cell."""
+    canvases = _canvases(cell)
+    return _snap(canvases, [f"{tag}-{i}" for i in range(canvases.count())], out)
 
 
 def _recoloured(a, b):
@@ -183,13 +193,14 @@ def _touched(a, b):
     return (np.abs(a - b).sum(axis=2) > 30).any()
 
 
-def _click_and_wait(pg, locator, before, out, tag, changed=_recoloured):
-    """Click, then wait (at most 60 s) until ``changed(after, before)`` holds on both canvases."""
+def _click_and_wait(pg, locator, before, out, tag, changed=_recoloured, cell=None):
+    """Click, then wait (at most 60 s) until ``changed(after, before)`` holds on both
+    canvases (on every canvas of ``cell`` when given)."""
     locator.click()
     deadline = time.time() + 60
     while time.time() < deadline:
         pg.wait_for_timeout(700)
-        after = _shots(pg, out, tag)
+        after = _shots(pg, out, tag) if cell is None else _cell_shots(cell, out, tag)
         if all(changed(a, b) for a, b in zip(after, before)):
             return after
     return after
@@ -377,26 +388,10 @@ def _cell(pg, i):
     return pg.locator(".jp-CodeCell").nth(i)
 
 
-def _cell_shots(cell, out, tag):
-    shots = []
-    canvases = cell.locator(".jupyter-widgets canvas")
-    for i in range(canvases.count()):
-        c = canvases.nth(i)
-        c.scroll_into_view_if_needed()
-        shots.append(png_array(c.screenshot(path=str(out / f"{tag}-{i}.png"))))
-    return shots
-
-
 def _click_in_cell(cell, name, before, out, tag):
-    """Click a cell's button, then wait (at most 60 s) until every canvas of the cell is recoloured."""
-    cell.get_by_role("button", name=name, exact=True).first.click()
-    deadline = time.time() + 60
-    while time.time() < deadline:
-        cell.page.wait_for_timeout(700)
-        after = _cell_shots(cell, out, tag)
-        if all(_recoloured(a, b) for a, b in zip(after, before)):
-            break
-    return after
+    """Click a cell's button, then wait until every canvas of the cell is recoloured."""
+    button = cell.get_by_role("button", name=name, exact=True).first
+    return _click_and_wait(cell.page, button, before, out, tag, cell=cell)
 
 
 def test_collection_inspector_switches_maps_and_shows_the_texture(page, collection_page):
