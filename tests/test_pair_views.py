@@ -39,6 +39,11 @@ MISREAD_POSES = {"cat-04", "cat-07", "lion-07"}
 REARING_POSES = {"cat-05", "lion-05"}
 
 
+def _pose(name):
+    """The posed shape of a Sumner identity map's name: "sumner cat-05->00" and "sumner cat-00->05" give "cat-05"."""
+    return name.split()[-1].replace("-00->", "-").replace("->00", "")
+
+
 def _agreement(views, up_source, up_target):
     """Cosine between the source's and the target's true up, both on screen."""
     return float((views[0] @ up_source) @ (views[1] @ up_target))
@@ -109,8 +114,7 @@ def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
             silent += [name] if not views.note else []
             # never silently upside down: a picture that says nothing leans the target sideways at worst
             assert views.note or agreement > -0.5, (name, agreement)
-        posed = name.split()[-1].replace("-00->", "-").replace("->00", "")
-        if posed in REARING_POSES:
+        if _pose(name) in REARING_POSES:
             # the anchor stands on its own, decisive up, not on evidence pooled from the other shape
             assert (views[0] @ up)[1] > AGREE_ON_SCREEN, name
             assert views.note.startswith("target shown as the map lays it, 90° from its own up axis (+y)"), views.note
@@ -120,11 +124,10 @@ def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
     assert upright >= 106, upright
     # every TOSCA, non-isometric and camel map agrees; the misses are the listed poses
     assert all(n.startswith("sumner") for n in wrong), wrong
-    posed = {n.split()[1].replace("-00->", "-").replace("->00", "") for n in wrong}
-    assert posed <= MISREAD_POSES | REARING_POSES, wrong
+    assert {_pose(n) for n in wrong} <= MISREAD_POSES | REARING_POSES, wrong
     assert len(wrong) <= 10, wrong
     # a disagreement the picture does not state comes only from the curled poses misread alone
-    assert {n.split()[1].replace("-00->", "-").replace("->00", "") for n in silent} <= {"cat-07", "lion-07"}, silent
+    assert {_pose(n) for n in silent} <= {"cat-07", "lion-07"}, silent
     assert len(silent) <= 4, silent
 
 
