@@ -42,6 +42,15 @@ def test_checked_up_names_the_allowed_values():
     assert checked_up("z") == "+z" and checked_up("-Y") == "-y"
     with pytest.raises(ValueError, match=r"up must be one of \+x, -x, \+y, -y, \+z, -z"):
         checked_up("north")
+    # a direction (a mesh turned off its axes) gives the smallest rotation taking it to +y
+    R = checked_up((0.0, 3.0, 4.0))
+    np.testing.assert_allclose(R @ [0.0, 0.6, 0.8], [0.0, 1.0, 0.0], atol=1e-12)
+    with pytest.raises(ValueError, match=r"^up as a direction must be 3 finite numbers, not all zero"):
+        checked_up((0, 0, 0))
+    with pytest.raises(ValueError, match=r"^up as a direction must be 3 numbers, got shape \(2,\)"):
+        checked_up((1.0, 2.0))
+    with pytest.raises(ValueError, match=r"^a view frame must be a 3x3 rotation"):
+        checked_up(2 * np.eye(3))
 
 
 def _pairs(data):

@@ -24,7 +24,7 @@ from scipy.spatial.transform import Rotation
 import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.shape import Shape
-from mapwidget.viz.camera import FIT_LIMIT, frame, pair_views, rigid_fit, visible
+from mapwidget.viz.camera import FIT_LIMIT, along_axes, frame, pair_views, rigid_fit, visible
 from mapwidget.viz.display import indicator_paint, pair_frames, texture_paint
 
 Z, Y = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
@@ -169,6 +169,52 @@ def test_the_source_stands_upright_in_every_convention():
         views = pair_views(source, d.target, d.map)
         np.testing.assert_allclose(views[0] @ to_y.T, np.eye(3), atol=1e-12)
         assert views.up == up and views.note == ""
+
+
+def test_a_randomly_turned_source_stands_up_by_its_target_or_says_so(real):
+    """A source turned off its file axes: stood up by the target's up through the map, never silently upside down."""
+    rng = np.random.default_rng(100)
+    upright = upside_down = checked = carried = 0
+    for name, s, g, t, up, err in real:
+        if (err is not None and err >= 0.2) or (pair_views(s, g, t)[0] @ up)[1] < AGREE_ON_SCREEN:
+            continue  # the maps whose unturned source stands upright (106)
+        Q = Rotation.random(random_state=rng).as_matrix()
+        turned = Shape(s.vertices @ Q.T, s.faces)
+        views = pair_views(turned, g, t)
+        lean = float((views[0] @ (Q @ up))[1])
+        checked += 1
+        upright += lean >= AGREE_ON_SCREEN
+        upside_down += lean < -0.5
+        if not along_axes(turned.vertices, turned.faces):
+            carried += 1
+            # stood up by the target, or (a map too inconsistent to fit) said to be a guess
+            assert "file axes look turned" in views.note, (name, views.note)
+        # never silently upside down: a turned source that looks written along its axes by chance
+        # is read along them as before, and such a picture may lean, but it is not shown upside down unsaid
+        assert lean > -0.5 or views.note, (name, lean)
+    assert checked >= 100, checked
+    # measured: 56 of the 106 upright within 18° (4 of 117 before the target's up was carried), 4
+    # upside down, each with a note; 86 of the 106 turned copies do not look written along their axes
+    assert upright >= 52 and upside_down <= 6 and carried >= 80, (upright, upside_down, carried)
+
+
+def test_a_turned_source_is_stood_up_by_the_target_and_up_takes_a_direction():
+    d = datasets.demo_pair(subdivisions=3)
+    Q = Rotation.from_euler("xyz", [40, -25, 60], degrees=True).as_matrix()
+    source = Shape(d.source.vertices @ Q.T, d.source.faces)  # its up (+y) is now Q @ +y
+    assert along_axes(d.source.vertices, d.source.faces) and not along_axes(source.vertices, source.faces)
+    views = pair_views(source, d.target, d.map)
+    assert views.note == "source stood up as the map lays the target's up: its own file axes look turned (pass up=)"
+    assert (views[0] @ Q @ Y)[1] > 0.99
+    assert views.up.shape == (3, 3)  # no file axis: the anchor's frame, which further views take as up=
+    np.testing.assert_allclose(pair_views(source, d.target, d.map, up=views.up)[0], views[0], atol=1e-12)
+    # the user's own up, as a direction in the file's coordinates
+    given = pair_views(source, d.target, d.map, up=Q @ Y)
+    np.testing.assert_allclose(given[0] @ Q @ Y, Y, atol=1e-12)
+    assert given.note == ""
+    # turned sources and targets both: neither says which way is up, and the picture says so
+    both = pair_views(source, Shape(d.target.vertices @ Q.T, d.target.faces), d.map)
+    assert both.note.startswith("source's up is a guess: neither shape's file axes look upright (pass up=)")
 
 
 def test_a_random_map_says_it_cannot_align_and_keeps_own_frames():

@@ -5,7 +5,8 @@ draws a shape in its *upright unit frame*: centred, scaled to radius 1 and
 rotated so that the shape's up axis is +y. Mesh files come y-up (most
 graphics data, FAUST, the Sumner–Popović meshes) or z-up (TOSCA, SHREC'19);
 :func:`up_axis` tells which from the geometry, and every view takes ``up=`` to
-override it.
+override it. A mesh turned off its file axes (:func:`along_axes`) is stood up
+by the other shape of its pair, through the map (:func:`pair_views`).
 """
 
 from __future__ import annotations
@@ -26,6 +27,9 @@ __all__ = [
     "PairViews",
     "rigid_fit",
     "FIT_LIMIT",
+    "along_axes",
+    "ALONG_AXES",
+    "ALONG_AXES_DECISIVE",
     "VIEW",
     "visible",
     "FOV",
@@ -62,13 +66,35 @@ _TO_Y = {
 }
 
 
-def checked_up(up) -> str:
-    """``up`` as one of :data:`UP_AXES`, or a ValueError naming the allowed values."""
+def checked_up(up):
+    """``up`` as one of :data:`UP_AXES`, or as a view frame; else a ValueError naming what is allowed.
+
+    ``up`` is an axis name, a direction (3 numbers: the shape's up in its own
+    coordinates, for a mesh whose file is turned off its axes), or a view frame
+    (a 3×3 rotation, as :attr:`PairViews.up` may be). A direction gives the
+    smallest rotation that takes it to +y.
+    """
+    if not isinstance(up, str) and np.ndim(up) in (1, 2):
+        try:
+            value = np.asarray(up, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"up as a direction must be 3 numbers, got {up!r}") from None
+        if value.shape == (3,):
+            norm = float(np.linalg.norm(value))
+            if not np.isfinite(norm) or norm == 0:
+                raise ValueError(f"up as a direction must be 3 finite numbers, not all zero, got {up!r}")
+            return _turn(value / norm, np.array([0.0, 1.0, 0.0]))
+        if value.ndim == 2:
+            return _checked_frame(value)
+        raise ValueError(f"up as a direction must be 3 numbers, got shape {value.shape}")
     text = str(up).strip().lower()
     if text in ("x", "y", "z"):
         text = "+" + text
     if text not in UP_AXES:
-        raise ValueError(f"up must be one of {', '.join(UP_AXES)} (or None to detect it), got {up!r}")
+        raise ValueError(
+            f"up must be one of {', '.join(UP_AXES)}, a direction (3 numbers) or a 3x3 view frame "
+            f"(or None to detect it), got {up!r}"
+        )
     return text
 
 
@@ -169,18 +195,22 @@ def _decide(evidence) -> str:
     return ("+" if evidence["+" + axis][1] > 0 else "-") + axis
 
 
+def _checked_frame(R) -> np.ndarray:
+    R = np.asarray(R, dtype=np.float64)
+    if R.shape != (3, 3) or not np.allclose(R @ R.T, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0:
+        raise ValueError(f"a view frame must be a 3x3 rotation (orthonormal, determinant 1), got shape {R.shape}")
+    return R
+
+
 def frame(up="+y") -> np.ndarray:
     """The 3×3 rotation from a shape's coordinates to view coordinates (+y up on screen).
 
-    ``up`` is an axis of :data:`UP_AXES` (the rotation that takes it to +y) or
-    already such a rotation (a 3×3 array, as :func:`pair_views` gives).
+    ``up`` is an axis of :data:`UP_AXES` (the rotation that takes it to +y), a
+    direction (see :func:`checked_up`) or already such a rotation (a 3×3 array,
+    as :func:`pair_views` gives).
     """
-    if isinstance(up, np.ndarray) or (isinstance(up, (list, tuple)) and len(up) == 3 and not isinstance(up, str)):
-        R = np.asarray(up, dtype=np.float64)
-        if R.shape != (3, 3) or not np.allclose(R @ R.T, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0:
-            raise ValueError(f"a view frame must be a 3x3 rotation (orthonormal, determinant 1), got {np.shape(up)}")
-        return R
-    return _TO_Y[checked_up(up)]
+    checked = checked_up(up)
+    return checked if isinstance(checked, np.ndarray) else _TO_Y[checked]
 
 
 def upright(vertices, up="+y"):
@@ -221,6 +251,21 @@ MATCH = 0.9
 DECISIVE = 4.0
 #: Point pairs the fit uses at most (every m-th source vertex).
 FIT_SAMPLES = 4000
+#: A mesh counts as written along its file axes when one of its principal axes
+#: (of its surface area) lies within 11.5° of a file axis (cosine ≥ this): a body
+#: drawn upright in its file keeps its own axes along the file's, as a bilaterally
+#: symmetric one keeps the normal of its plane of symmetry.
+ALONG_AXES = 0.98
+#: ... or within 18° (cosine ≥ this) when its ground contact along the file axes is
+#: decisive (:data:`DECISIVE`): the two TOSCA gorillas lean on their knuckles, 14° and
+#: 17° off. On the project's 51 real meshes all 51 pass; of 306 copies turned by
+#: random rotations 24.5 % pass by chance, and their up is then read along file axes
+#: as before (a picture can then be wrong without saying so).
+ALONG_AXES_DECISIVE = 0.95
+#: Cone (cosine, 37°) about an up carried from the other shape in which the
+#: anchor's own floor (a face of its convex hull) may stand it instead: the
+#: carried up leans by the two shapes' difference in pose.
+FLOOR_CONE = 0.8
 
 
 def _normalised(points):
@@ -263,6 +308,48 @@ def rigid_fit(points, partners, *, keep=FIT_KEEP, rounds=FIT_ROUNDS):
     return R, float(np.sqrt((gap[kept] ** 2).mean()))
 
 
+def along_axes(vertices, faces) -> bool:
+    """True when a mesh looks written along its file axes (:data:`ALONG_AXES`, :data:`ALONG_AXES_DECISIVE`).
+
+    Its up is then read along those axes (:func:`up_axis`). A mesh turned off
+    them (a scan in a scanner's frame, a file turned by hand) has no file axis
+    pointing up, and :func:`pair_views` takes its up from the other shape of
+    the pair instead, through the map, or says that it cannot tell.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    tri = v[np.asarray(faces)]
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    centre = tri.mean(axis=1)
+    spread = centre - (centre * area[:, None]).sum(0) / max(float(area.sum()), 1e-300)
+    _, axes = np.linalg.eigh((spread * area[:, None]).T @ spread)
+    nearest = float(np.abs(axes).max())  # the principal axis nearest a file axis
+    if nearest >= ALONG_AXES:
+        return True
+    return nearest >= ALONG_AXES_DECISIVE and _decisive(_contact(v, faces))
+
+
+def _floor_near(vertices, up) -> np.ndarray:
+    """The up within :data:`FLOOR_CONE` of ``up`` that stands the shape on the widest ground.
+
+    The candidates are ``up`` itself and the inward normals of the shape's
+    convex hull faces in the cone (a floor a shape stands on is such a face:
+    the feet touch it), compared by :func:`_contact_along`.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    try:
+        normals = -ConvexHull(v).equations[:, :3]
+    except QhullError:  # a flat shape
+        return up
+    best, chosen = _contact_along(v, up), up
+    # hull faces of one flat floor share a normal: one candidate each (to 3 decimals)
+    for d in np.unique(np.round(normals[normals @ up >= FLOOR_CONE], 3), axis=0):
+        d = d / np.linalg.norm(d)
+        contact = _contact_along(v, d)
+        if contact > best:
+            best, chosen = contact, d
+    return chosen
+
+
 def _turn(a, b):
     """The smallest rotation taking unit vector ``a`` to unit vector ``b``."""
     v, c = np.cross(a, b), float(np.dot(a, b))
@@ -290,8 +377,9 @@ class PairViews(tuple):
     note : str
         What a picture should say about the frames ("" when the map and the
         shapes' own up axes agree).
-    up : str
-        The anchor's up axis (:data:`UP_AXES`): pass it as ``up=`` to frame
+    up : str or (3, 3) ndarray
+        The anchor's up axis (:data:`UP_AXES`), or its view frame when it stands
+        on no file axis (a mesh turned off its axes): pass it as ``up=`` to frame
         further shapes beside the same anchor (other maps of one source).
     """
 
@@ -326,7 +414,12 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
        decides alone. When it is not, each axis of the other shape that the
        fit lays within 26° of an anchor axis (cosine ≥ :data:`MATCH`) adds its
        evidence to that axis: evidence pooled in one frame, never file axes
-       pooled blindly.
+       pooled blindly. An anchor that does not look written along its file
+       axes (:func:`along_axes`) takes the other shape's up instead (its own
+       evidence if decisive, else pooled with the anchor's in its frame), laid
+       on it by the fit and then onto the anchor's own floor within 37°
+       (:data:`FLOOR_CONE`), and the note says so; when neither shape looks
+       written along its axes, the note says the up is a guess.
     3. The other shape stands on the file axis the fit lays on the anchor's
        up, or on its own axis if the fit puts that within 78° of the anchor's
        up (cosine ≥ :data:`AGREE`) and it gives at least as much ground as the
@@ -347,8 +440,9 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
     source, target : Shape
     t : (n_source,) int array
         The map source → target.
-    up : str, optional
-        The anchor's up axis (:data:`UP_AXES`); default detected from it alone.
+    up : str, (3,) or (3, 3) array, optional
+        The anchor's up: an axis of :data:`UP_AXES`, a direction in its
+        coordinates or a view frame (:func:`checked_up`); default detected.
     anchor : {"source", "target"}
         Which shape stands by its own up axis (a collection's target is the
         reference its sources turn to).
@@ -380,6 +474,8 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
         anchored = frame(first_up)
         views = (anchored, other) if anchor == "source" else (other, anchored)
         note = f"map too inconsistent to align: {'target' if anchor == 'source' else 'source'} shown in its own frame"
+        if up is None and not along_axes(first.vertices, first.faces):
+            note += f"; {anchor}'s up is a guess: its file axes look turned (pass up=)"
         return PairViews(*views, up=first_up, turned=False, own_up=True, fit_error=rms, note=note)
     # Both shapes' ground-contact evidence, each axis of the second counted for the
     # anchor's axis the fit lays it on (evidence pooled in one frame, not file axes
@@ -395,13 +491,32 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
         if float(_axis_vector(near) @ laid) >= MATCH:
             evidence[near] = (evidence[near][0] + hull, evidence[near][1] + height)
             matched[near] = key
+    name = "target" if anchor == "source" else "source"
+    said = ""
     if up is not None:
         first_up = checked_up(up)
     else:
         first_up = _decide(own_first if _decisive(own_first) else evidence)
+        if not along_axes(first.vertices, first.faces):
+            if along_axes(second.vertices, second.faces):
+                # no file axis of the anchor points up: the other shape's up, laid on the
+                # anchor by the fit, then onto the anchor's own floor near it (the pose's lean)
+                if _decisive(second_evidence):
+                    second_up = _decide(second_evidence)
+                else:  # pooled with the anchor's contact, the anchor laid in the other's frame by the fit
+                    laid = _contact(np.asarray(first.vertices) @ R, first.faces)
+                    second_up = _decide({k: (e[0] + laid[k][0], e[1] + laid[k][1]) for k, e in second_evidence.items()})
+                carried = R @ _axis_vector(second_up)
+                floor = _floor_near(first.vertices, carried)
+                first_up = frame(second_up) @ R.T @ _turn(floor, carried)
+                said = f"{anchor} stood up as the map lays the {name}'s up: its own file axes look turned (pass up=)"
+            else:
+                said = f"{anchor}'s up is a guess: neither shape's file axes look upright (pass up=)"
     anchored = frame(first_up)
     up_anchor = _axis_vector(anchored)  # the anchor's up, in its coordinates
-    if first_up in matched:  # the second shape's file axis the fit lays on the anchor's up
+    # the second shape's file axis the fit lays on the anchor's up
+    laid_on_up = isinstance(first_up, str) and first_up in matched
+    if laid_on_up:
         own = matched[first_up]
     else:
         own = _decide(second_evidence)
@@ -411,12 +526,11 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
     # Not laid on the anchor's up by the fit: either pose tilts it (then its own axis
     # is the better up, and its feet touch more ground that way) or its file is turned
     # or misread (then the fit's up stands it on more ground).
-    own_up = first_up in matched or (
+    own_up = laid_on_up or (
         float(own_vector @ fitted_up) >= AGREE
         and _contact_along(second.vertices, own_vector) >= CONTACT_GAIN * _contact_along(second.vertices, fitted_up)
     )
     chosen = own_vector if own_up else fitted_up
-    name = "target" if anchor == "source" else "source"
     decided = _decide(second_evidence)
     if _decisive(second_evidence) and _axis_vector(decided) @ chosen < AGREE:
         # its own evidence plainly says otherwise: a pose far from the anchor's, a wrong map or a misread up
@@ -429,6 +543,7 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
         note = f"{name} turned by the map: its own up axis ({own}) disagrees"
     else:
         note = ""
+    note = "; ".join(part for part in (said, note) if part)
     R = _turn(R @ chosen, up_anchor) @ R  # stands the chosen axis up, keeps the fit's heading
     other = anchored @ R
     views = (anchored, other) if anchor == "source" else (other, anchored)
