@@ -101,13 +101,15 @@ def real(data):
 
 def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
     """Every map with mean error < 0.2 √area (or no truth: camel, identities of poses)."""
-    wrong, silent, checked, upright = [], [], 0, 0
+    wrong, silent, lying_silent, checked, upright = [], [], [], 0, 0
     for name, s, g, t, up, err in real:
         if err is not None and err >= 0.2:
             continue
         checked += 1
         views = pair_views(s, g, t)
         upright += (views[0] @ up)[1] >= AGREE_ON_SCREEN
+        if (views[0] @ up)[1] < AGREE_ON_SCREEN and not views.note:
+            lying_silent.append(name)
         agreement = _agreement(views, up, up)
         if agreement < AGREE_ON_SCREEN:
             wrong.append(name)
@@ -122,6 +124,11 @@ def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
     # the source itself stands upright on screen for 106 of the 117: its own evidence where
     # it is decisive, else pooled in the fit's frame (own evidence alone: 100; always pooled: 104)
     assert upright >= 106, upright
+    # a source not upright says so where the target's up, laid on it by the map, is more than
+    # 78° from its own (4 of the 8 camel maps whose source lies on its side); the rest lie
+    # as their targets do, or are the curled poses (10 said nothing before)
+    assert all(n.startswith("camel") or _pose(n) in MISREAD_POSES for n in lying_silent), lying_silent
+    assert len(lying_silent) <= 6, lying_silent
     # every TOSCA, non-isometric and camel map agrees; the misses are the listed poses
     assert all(n.startswith("sumner") for n in wrong), wrong
     assert {_pose(n) for n in wrong} <= MISREAD_POSES | REARING_POSES, wrong

@@ -350,6 +350,15 @@ def _floor_near(vertices, up) -> np.ndarray:
     return chosen
 
 
+def _other_up(first, second_evidence, R) -> str:
+    """The second shape's up axis: its own contact evidence if decisive, else pooled with
+    the first shape's, the first laid in the second's frame by the fit ``R``."""
+    if _decisive(second_evidence):
+        return _decide(second_evidence)
+    laid = _contact(np.asarray(first.vertices) @ R, first.faces)
+    return _decide({k: (e[0] + laid[k][0], e[1] + laid[k][1]) for k, e in second_evidence.items()})
+
+
 def _turn(a, b):
     """The smallest rotation taking unit vector ``a`` to unit vector ``b``."""
     v, c = np.cross(a, b), float(np.dot(a, b))
@@ -419,7 +428,10 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
        evidence if decisive, else pooled with the anchor's in its frame), laid
        on it by the fit and then onto the anchor's own floor within 37°
        (:data:`FLOOR_CONE`), and the note says so; when neither shape looks
-       written along its axes, the note says the up is a guess.
+       written along its axes, the note says the up is a guess. When both do,
+       the anchor's own evidence is not decisive, and the other's up laid on
+       the anchor by the fit is more than 78° from the anchor's, the note says
+       by how much they disagree.
     3. The other shape stands on the file axis the fit lays on the anchor's
        up, or on its own axis if the fit puts that within 78° of the anchor's
        up (cosine ≥ :data:`AGREE`) and it gives at least as much ground as the
@@ -501,17 +513,21 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
             if along_axes(second.vertices, second.faces):
                 # no file axis of the anchor points up: the other shape's up, laid on the
                 # anchor by the fit, then onto the anchor's own floor near it (the pose's lean)
-                if _decisive(second_evidence):
-                    second_up = _decide(second_evidence)
-                else:  # pooled with the anchor's contact, the anchor laid in the other's frame by the fit
-                    laid = _contact(np.asarray(first.vertices) @ R, first.faces)
-                    second_up = _decide({k: (e[0] + laid[k][0], e[1] + laid[k][1]) for k, e in second_evidence.items()})
+                second_up = _other_up(first, second_evidence, R)
                 carried = R @ _axis_vector(second_up)
                 floor = _floor_near(first.vertices, carried)
                 first_up = frame(second_up) @ R.T @ _turn(floor, carried)
                 said = f"{anchor} stood up as the map lays the {name}'s up: its own file axes look turned (pass up=)"
             else:
                 said = f"{anchor}'s up is a guess: neither shape's file axes look upright (pass up=)"
+        elif not _decisive(own_first) and along_axes(second.vertices, second.faces):
+            # both read along their file axes, the anchor's own evidence not decisive: when the
+            # other's up, laid on the anchor by the fit, is more than 78° away, one of the two
+            # is misread (or the poses differ that much), and the picture says so
+            carried = R @ _axis_vector(_other_up(first, second_evidence, R))
+            if float(carried @ _axis_vector(first_up)) < AGREE:
+                apart = float(np.degrees(np.arccos(np.clip(carried @ _axis_vector(first_up), -1.0, 1.0))))
+                said = f"{anchor}'s up and the {name}'s disagree by {apart:.0f}° through the map (pass up=)"
     anchored = frame(first_up)
     up_anchor = _axis_vector(anchored)  # the anchor's up, in its coordinates
     # the second shape's file axis the fit lays on the anchor's up
