@@ -127,22 +127,32 @@ def _contact(vertices, faces):
     return out
 
 
-def _contact_along(vertices, direction) -> float:
+def _contact_along(vertices, direction, *, of_box=False) -> float:
     """Ground contact if ``direction`` were up: the area of the convex hull of the
     lowest :data:`CONTACT_SLAB` of vertices, projected on the floor, for the shape
-    scaled to unit RMS radius (comparable between directions of one shape)."""
+    scaled to unit RMS radius (comparable between directions of one shape).
+
+    ``of_box=True``: as a fraction of the shape's own box on that floor (the
+    rectangle along the principal axes of its projection), as :func:`_contact`
+    measures it along file axes, but for any direction.
+    """
     v = _normalised(np.asarray(vertices, dtype=np.float64))
     u = np.asarray(direction, dtype=np.float64)
     u = u / np.linalg.norm(u)
     h = v @ u
-    low = v[h <= h.min() + CONTACT_SLAB * (h.max() - h.min())]
+    low = h <= h.min() + CONTACT_SLAB * (h.max() - h.min())
     a = np.cross(u, [1.0, 0.0, 0.0] if abs(u[0]) < 0.9 else [0.0, 1.0, 0.0])
     a /= np.linalg.norm(a)
-    floor = np.column_stack([low @ a, low @ np.cross(u, a)])
+    plane = np.column_stack([v @ a, v @ np.cross(u, a)])
     try:
-        return float(ConvexHull(floor).volume) if len(floor) >= 3 else 0.0
+        area = float(ConvexHull(plane[low]).volume) if low.sum() >= 3 else 0.0
     except QhullError:  # a collinear contact
-        return 0.0
+        area = 0.0
+    if not of_box:
+        return area
+    centred = plane - plane.mean(axis=0)
+    spread = centred @ np.linalg.eigh(centred.T @ centred)[1]
+    return area / max(float(np.prod(np.ptp(spread, axis=0))), 1e-300)
 
 
 def up_axis(*shapes) -> str:
@@ -333,18 +343,19 @@ def _floor_near(vertices, up) -> np.ndarray:
 
     The candidates are ``up`` itself and the inward normals of the shape's
     convex hull faces in the cone (a floor a shape stands on is such a face:
-    the feet touch it), compared by :func:`_contact_along`.
+    the feet touch it), compared by :func:`_contact_along` as a fraction of the
+    shape's box on each floor (4 more of 85 turned sources upright than by area).
     """
     v = np.asarray(vertices, dtype=np.float64)
     try:
         normals = -ConvexHull(v).equations[:, :3]
     except QhullError:  # a flat shape
         return up
-    best, chosen = _contact_along(v, up), up
+    best, chosen = _contact_along(v, up, of_box=True), up
     # hull faces of one flat floor share a normal: one candidate each (to 3 decimals)
     for d in np.unique(np.round(normals[normals @ up >= FLOOR_CONE], 3), axis=0):
         d = d / np.linalg.norm(d)
-        contact = _contact_along(v, d)
+        contact = _contact_along(v, d, of_box=True)
         if contact > best:
             best, chosen = contact, d
     return chosen
