@@ -200,9 +200,9 @@ def test_a_randomly_turned_source_stands_up_by_its_target_or_says_so(real):
         # is read along them as before, and such a picture may lean, but it is not shown upside down unsaid
         assert lean > -0.5 or views.note, (name, lean)
     assert checked >= 100, checked
-    # measured: 60 of the 106 upright within 18° (4 of 117 before the target's up was carried), 4
-    # upside down, each with a note; 86 of the 106 turned copies do not look written along their axes
-    assert upright >= 56 and upside_down <= 6 and carried >= 80, (upright, upside_down, carried)
+    # measured: 63 of the 106 upright within 18° (4 of 117 before the target's up was carried), 3
+    # upside down, each with a note; 90 of the 106 turned copies do not look written along their axes
+    assert upright >= 58 and upside_down <= 5 and carried >= 85, (upright, upside_down, carried)
 
 
 def test_a_turned_source_is_stood_up_by_the_target_and_up_takes_a_direction():

@@ -267,11 +267,17 @@ FIT_SAMPLES = 4000
 #: symmetric one keeps the normal of its plane of symmetry.
 ALONG_AXES = 0.98
 #: ... or within 18° (cosine ≥ this) when its ground contact along the file axes is
-#: decisive (:data:`DECISIVE`): the two TOSCA gorillas lean on their knuckles, 14° and
-#: 17° off. On the project's 51 real meshes all 51 pass; of 306 copies turned by
-#: random rotations 24.5 % pass by chance, and their up is then read along file axes
-#: as before (a picture can then be wrong without saying so).
+#: decisive (:data:`DECISIVE`) and wide (:data:`WIDE_CONTACT`): the two TOSCA gorillas
+#: lean on their knuckles, 14° and 17° off. On the project's 51 real meshes all 51
+#: pass; of 306 copies turned by random rotations 20.6 % pass by chance (63; with the
+#: first clause alone 61, with a decisive contact of any width 75), and their up is then
+#: read along file axes as before (a picture can then be wrong without saying so).
 ALONG_AXES_DECISIVE = 0.95
+#: Widest ground contact, as a fraction of the box face (:func:`_contact`), that counts as a
+#: stance for :data:`ALONG_AXES_DECISIVE`: feet spread on a floor (the gorillas' 0.29 and
+#: 0.53), not the lowest tip of a turned shape (12 of the 14 turned copies that passed
+#: the clause without it had at most 0.14).
+WIDE_CONTACT = 0.15
 #: Cone (cosine, 37°) about an up carried from the other shape in which the
 #: anchor's own floor (a face of its convex hull) may stand it instead: the
 #: carried up leans by the two shapes' difference in pose.
@@ -319,7 +325,8 @@ def rigid_fit(points, partners, *, keep=FIT_KEEP, rounds=FIT_ROUNDS):
 
 
 def along_axes(vertices, faces) -> bool:
-    """True when a mesh looks written along its file axes (:data:`ALONG_AXES`, :data:`ALONG_AXES_DECISIVE`).
+    """True when a mesh looks written along its file axes (:data:`ALONG_AXES`, :data:`ALONG_AXES_DECISIVE`,
+    :data:`WIDE_CONTACT`).
 
     Its up is then read along those axes (:func:`up_axis`). A mesh turned off
     them (a scan in a scanner's frame, a file turned by hand) has no file axis
@@ -335,7 +342,9 @@ def along_axes(vertices, faces) -> bool:
     nearest = float(np.abs(axes).max())  # the principal axis nearest a file axis
     if nearest >= ALONG_AXES:
         return True
-    return nearest >= ALONG_AXES_DECISIVE and _decisive(_contact(v, faces))
+    evidence = _contact(v, faces)
+    widest = max(_widest(evidence, "y"), _widest(evidence, "z"))
+    return nearest >= ALONG_AXES_DECISIVE and _decisive(evidence) and widest >= WIDE_CONTACT
 
 
 def _floor_near(vertices, up) -> np.ndarray:
