@@ -30,6 +30,8 @@ __all__ = [
     "along_axes",
     "ALONG_AXES",
     "ALONG_AXES_DECISIVE",
+    "WIDE_CONTACT",
+    "FLOOR_CONE",
     "VIEW",
     "visible",
     "FOV",
@@ -66,7 +68,7 @@ _TO_Y = {
 }
 
 
-def checked_up(up):
+def checked_up(up) -> str | np.ndarray:
     """``up`` as one of :data:`UP_AXES`, or as a view frame; else a ValueError naming what is allowed.
 
     ``up`` is an axis name, a direction (3 numbers: the shape's up in its own
