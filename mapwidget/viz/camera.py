@@ -15,6 +15,8 @@ import numpy as np
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
+from ..geometry import face_areas
+
 try:
     from scipy.spatial import QhullError
 except ImportError:  # scipy < 1.11
@@ -112,7 +114,7 @@ def _contact(vertices, faces):
     lo, hi = v.min(0), v.max(0)
     ext = np.where(hi > lo, hi - lo, 1.0)
     tri = v[np.asarray(faces)]
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    area = face_areas(v, faces)
     centroid = (tri.mean(1) * area[:, None]).sum(0) / max(area.sum(), 1e-300)
     out = {}
     for axis in (1, 2):
@@ -326,7 +328,7 @@ def rigid_fit(points, partners, *, keep=FIT_KEEP, rounds=FIT_ROUNDS):
     return R, float(np.sqrt((gap[kept] ** 2).mean()))
 
 
-def along_axes(vertices, faces) -> bool:
+def along_axes(vertices, faces, *, evidence=None) -> bool:
     """True when a mesh looks written along its file axes (:data:`ALONG_AXES`, :data:`ALONG_AXES_DECISIVE`,
     :data:`WIDE_CONTACT`).
 
@@ -334,17 +336,18 @@ def along_axes(vertices, faces) -> bool:
     them (a scan in a scanner's frame, a file turned by hand) has no file axis
     pointing up, and :func:`pair_views` takes its up from the other shape of
     the pair instead, through the map, or says that it cannot tell.
+    ``evidence``: the mesh's :func:`_contact`, when the caller has it already.
     """
     v = np.asarray(vertices, dtype=np.float64)
-    tri = v[np.asarray(faces)]
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-    centre = tri.mean(axis=1)
+    area = face_areas(v, faces)
+    centre = v[np.asarray(faces)].mean(axis=1)
     spread = centre - (centre * area[:, None]).sum(0) / max(float(area.sum()), 1e-300)
     _, axes = np.linalg.eigh((spread * area[:, None]).T @ spread)
     nearest = float(np.abs(axes).max())  # the principal axis nearest a file axis
     if nearest >= ALONG_AXES:
         return True
-    evidence = _contact(v, faces)
+    if evidence is None:
+        evidence = _contact(v, faces)
     widest = max(_widest(evidence, "y"), _widest(evidence, "z"))
     return nearest >= ALONG_AXES_DECISIVE and _decisive(evidence) and widest >= WIDE_CONTACT
 
@@ -379,6 +382,11 @@ def _other_up(first, second_evidence, R) -> str:
         return _decide(second_evidence)
     laid = _contact(np.asarray(first.vertices) @ R, first.faces)
     return _decide({k: (e[0] + laid[k][0], e[1] + laid[k][1]) for k, e in second_evidence.items()})
+
+
+def _degrees(a, b) -> float:
+    """The angle between unit vectors ``a`` and ``b``, in degrees."""
+    return float(np.degrees(np.arccos(np.clip(np.dot(a, b), -1.0, 1.0))))
 
 
 def _turn(a, b):
@@ -531,8 +539,9 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
         first_up = checked_up(up)
     else:
         first_up = _decide(own_first if _decisive(own_first) else evidence)
-        if not along_axes(first.vertices, first.faces):
-            if along_axes(second.vertices, second.faces):
+        second_along = along_axes(second.vertices, second.faces, evidence=second_evidence)
+        if not along_axes(first.vertices, first.faces, evidence=own_first):
+            if second_along:
                 # no file axis of the anchor points up: the other shape's up, laid on the
                 # anchor by the fit, then onto the anchor's own floor near it (the pose's lean)
                 second_up = _other_up(first, second_evidence, R)
@@ -542,13 +551,13 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
                 said = f"{anchor} stood up as the map lays the {name}'s up: its own file axes look turned (pass up=)"
             else:
                 said = f"{anchor}'s up is a guess: neither shape's file axes look upright (pass up=)"
-        elif not _decisive(own_first) and along_axes(second.vertices, second.faces):
+        elif not _decisive(own_first) and second_along:
             # both read along their file axes, the anchor's own evidence not decisive: when the
             # other's up, laid on the anchor by the fit, is more than 78° away, one of the two
             # is misread (or the poses differ that much), and the picture says so
             carried = R @ _axis_vector(_other_up(first, second_evidence, R))
             if float(carried @ _axis_vector(first_up)) < AGREE:
-                apart = float(np.degrees(np.arccos(np.clip(carried @ _axis_vector(first_up), -1.0, 1.0))))
+                apart = _degrees(carried, _axis_vector(first_up))
                 said = f"{anchor}'s up and the {name}'s disagree by {apart:.0f}° through the map (pass up=)"
     anchored = frame(first_up)
     up_anchor = _axis_vector(anchored)  # the anchor's up, in its coordinates
@@ -572,7 +581,7 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
     decided = _decide(second_evidence)
     if _decisive(second_evidence) and _axis_vector(decided) @ chosen < AGREE:
         # its own evidence plainly says otherwise: a pose far from the anchor's, a wrong map or a misread up
-        lean = float(np.degrees(np.arccos(np.clip(_axis_vector(decided) @ chosen, -1.0, 1.0))))
+        lean = _degrees(_axis_vector(decided), chosen)
         note = (
             f"{name} shown as the map lays it, {lean:.0f}° from its own up axis ({decided}): "
             "a pose, a wrong map or a misread up (pass up=)"
