@@ -224,6 +224,27 @@ def test_a_turned_source_is_stood_up_by_the_target_and_up_takes_a_direction():
     assert both.note.startswith("source's up is a guess: neither shape's file axes look upright (pass up=)")
 
 
+def test_a_figure_puts_each_part_of_a_note_on_its_own_line_over_the_shapes():
+    d = datasets.demo_pair(subdivisions=3)
+    Q = Rotation.from_euler("xyz", [40, -25, 60], degrees=True).as_matrix()
+    source = Shape(d.source.vertices @ Q.T, d.source.faces)
+    t = np.random.default_rng(3).integers(0, d.target.n_vertices, d.source.n_vertices)
+    note = pair_views(source, d.target, t).note
+    parts = note.split("; ")
+    assert parts == [
+        "map too inconsistent to align: target shown in its own frame",
+        "source's up is a guess: its file axes look turned (pass up=)",
+    ]
+    fig = mw.plot_analysis(mw.analyze_map(source, d.target, t, k=10))
+    (shown,) = [text for text in fig.texts if text.get_text().startswith("map too inconsistent")]
+    assert shown.get_text().split("\n") == parts
+    # centred over the two shape panels (the left two thirds), not over the singular-value plot
+    assert shown.get_position()[0] == pytest.approx(1 / 3)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+
+
 def test_a_random_map_says_it_cannot_align_and_keeps_own_frames():
     d = datasets.demo_pair(subdivisions=3)
     t = np.random.default_rng(3).integers(0, d.target.n_vertices, d.source.n_vertices)

@@ -384,8 +384,8 @@ def plot_analysis(
         note = hidden_note(xy)
         if note:  # inside the panel: the figure keeps its size
             ax.text2D(0.02, 0.02, note, transform=ax.transAxes, fontsize=7, color="0.3")
-    if views.note:
-        fig.text(0.5, 0.99, views.note, ha="center", va="top", fontsize=8, color="tab:red")
+    if views.note:  # over the two shape panels, not across the singular-value plot's title
+        fig.text(1 / 3, 0.99, _note_lines(views), ha="center", va="top", fontsize=8, color="tab:red")
     plot_singular_values(ax_s, analysis.singular_values, selected=index)
     ax_s.set_title(sv_title(analysis), fontsize=10)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(vmin, vmax))
@@ -623,7 +623,7 @@ def plot_texture(
     paint = texture_paint(source, target, analysis.map, views[1], pattern_size=pattern_size)
     return texture_rows(
         [("", source, target, paint, views)],
-        paint.bar_label + (f"\n{views.note}" if views.note else ""),
+        paint.bar_label + (f"\n{_note_lines(views)}" if views.note else ""),
         elev=elev,
         azim=azim,
         figsize=figsize,
@@ -787,7 +787,7 @@ def plot_diagnosis(
         fig.colorbar(
             sc, ax=ax, orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="geodesic error / √area"
         )
-    fig.suptitle(_plain(d.summary() + (f"\n{views.note}" if views.note else "")), fontsize=9)
+    fig.suptitle(_plain(d.summary() + (f"\n{_note_lines(views)}" if views.note else "")), fontsize=9)
     if path is not None:
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return fig
@@ -810,6 +810,12 @@ def _checked_points(points, n_source):
 def _named(role, shape):
     """ "source M (cat0)": a panel's role and, when it has one, the shape's name."""
     return f"{role} ({shape.name})" if shape.name else role
+
+
+def _note_lines(views):
+    """A frames' note for a figure: each of its parts ("a; b") on a line of its own, so
+    that a long note does not run across the panels beside it."""
+    return views.note.replace("; ", "\n")
 
 
 def _plain(text):
