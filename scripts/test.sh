@@ -26,7 +26,8 @@ if [ "$#" -gt 0 ]; then
 fi
 # Two workers (pytest-xdist): one test file per group, each browser module once
 # per front end, each notebook's cells on one worker (tests/conftest.py groups
-# them). The slowest tests are listed at the end of each run.
+# them), the longest groups handed out first (--no-loadscope-reorder keeps the
+# order conftest gives them). The slowest tests are listed at the end of each run.
 # A checked output that depends on the BLAS thread count must fail here, not on
 # someone else's machine: the notebooks run under both settings. The run on two
 # workers has one BLAS thread each (two workers with two threads each on two
@@ -38,5 +39,5 @@ fi
 MAPWIDGET_TEST_CACHE="$(mktemp -d "${TMPDIR:-/tmp}/mapwidget-test-cache-XXXXXX")"
 export MAPWIDGET_TEST_CACHE
 trap 'rm -rf "$MAPWIDGET_TEST_CACHE"' EXIT
-threads 1 python -m pytest -n 2 --dist loadgroup --durations=20
+threads 1 python -m pytest -n 2 --dist loadgroup --no-loadscope-reorder --durations=20
 threads 2 python -m pytest notebooks --durations=10

@@ -14,6 +14,28 @@ import tempfile
 os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 
 
+#: Groups that take longest on two workers (``--durations`` of scripts/test.sh's run: the
+#: tutorials in the browser 350 s per front end, the widget and unrun-notebook browser
+#: modules 50-170 s, a fresh venv with the lowest dependencies 90 s, Binder's 46 s), in
+#: the order they are handed out. scripts/test.sh passes ``--no-loadscope-reorder``, so
+#: the groups go to the workers in collection order, and these come first: handed out
+#: last (xdist orders by number of tests otherwise, and these have one or a few), one
+#: worker ran them alone for the run's last 140 s while the other sat idle.
+LONGEST_FIRST = (
+    "tests/test_browser_notebooks.py:lab",
+    "tests/test_browser_notebooks.py:notebook",
+    "tests/test_browser.py:notebook",
+    "tests/test_browser.py:lab",
+    "tests/test_browser_static.py:notebook",
+    "tests/test_lower_bounds.py",
+    "tests/test_notebooks.py",
+    "tests/test_answers.py",
+    "tests/test_browser_static.py:lab",
+    "tests/test_binder.py",
+    "tests/test_real_world.py",
+)
+
+
 def pytest_collection_modifyitems(config, items):
     """One pytest-xdist group per test file, and per front end in the browser modules.
 
@@ -21,19 +43,32 @@ def pytest_collection_modifyitems(config, items):
     cells share one kernel, and a browser module's tests share one Jupyter
     server per front end, so each such group must run on one worker. The
     browser modules split by front end, so that JupyterLab and Notebook 7 run
-    on different workers at once.
+    on different workers at once. The groups of :data:`LONGEST_FIRST` are
+    collected first, in its order.
     """
+    groups = {}
     for item in items:
         group = item.nodeid.split("::")[0]
         callspec = getattr(item, "callspec", None)
         if item.get_closest_marker("ui") is not None and callspec is not None and "server" in callspec.params:
             group += f":{callspec.params['server']}"  # no brackets: xdist reads a "]" after the "@" as a test parameter
         item.add_marker(pytest.mark.xdist_group(group))
-    # The two front ends run every tutorial at the same time on two workers; in
-    # opposite orders, the second to reach a notebook finds its bases in the
-    # shared cache instead of solving them at the same moment as the first.
-    notebook = [i for i, item in enumerate(items) if _front_end(item) == "notebook" and "path" in item.callspec.params]
-    for i, item in zip(notebook, [items[i] for i in reversed(notebook)]):
+        groups[item.nodeid] = group
+    rank = {group: i for i, group in enumerate(LONGEST_FIRST)}
+    # a stable sort: within a group, and among the other groups, collection order stays
+    items.sort(key=lambda item: rank.get(groups[item.nodeid], len(rank)))
+    # The two front ends run every tutorial at the same time on two workers. Notebook 7
+    # starts halfway through the list and wraps around, so that the second to reach a
+    # notebook finds its bases in the shared cache instead of solving them at the same
+    # moment as the first (in opposite orders the two met at the middle one, 06, the
+    # tutorial with the largest bases).
+    notebook = [
+        i
+        for i, item in enumerate(items)
+        if _front_end(item) == "notebook" and "path" in item.callspec.params and groups[item.nodeid] == LONGEST_FIRST[1]
+    ]
+    half = len(notebook) // 2
+    for i, item in zip(notebook, [items[i] for i in notebook[half:] + notebook[:half]]):
         items[i] = item
 
 
