@@ -4,7 +4,10 @@ Entries are ``.npz`` files named by a key that hashes everything the result
 depends on. Each file carries a SHA-256 checksum of its arrays; an entry that
 fails to load or to match is removed and recomputed with a warning, never
 trusted. Writes go to a temporary file in the same folder and are renamed into
-place, so two processes writing one entry cannot leave a torn file.
+place, so two processes writing one entry cannot leave a torn file. While one
+process computes an entry it holds :func:`lock` on it, so that others sharing
+the folder (two notebooks on one pair, ``evaluate``'s workers on maps of one
+source) wait for it and load it, instead of solving the same basis at once.
 
 The folder is ``$MAPWIDGET_CACHE`` if set, else ``$XDG_CACHE_HOME/mapwidget``
 (``~/.cache/mapwidget``). ``MAPWIDGET_CACHE=off`` disables the cache, and so
@@ -17,13 +20,20 @@ import hashlib
 import os
 import tempfile
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # Windows: no advisory locks; processes may then compute an entry twice
+    fcntl = None  # type: ignore[assignment]
 
 import numpy as np
 
 from .config import cache_folder
 
-__all__ = ["cache_dir", "make_key", "load", "load_at_least", "store", "CacheWarning", "clear"]
+__all__ = ["cache_dir", "make_key", "load", "load_at_least", "store", "lock", "CacheWarning", "clear"]
 
 
 class CacheWarning(UserWarning):
@@ -113,6 +123,35 @@ def store(key, arrays, folder=None):
         warnings.warn(f"could not write cache entry in {folder}: {exc}", CacheWarning, stacklevel=3)
         return None
     return _path(key, folder)
+
+
+@contextmanager
+def lock(name, folder=None) -> Iterator[None]:
+    """Hold an exclusive lock named ``name`` in the cache folder for the block.
+
+    An advisory ``flock`` on the file ``.{name}.lock``: a second process (or
+    thread) asking for the same name waits until the first leaves the block.
+    The operating system releases it when a process dies, so a crashed solve
+    cannot block the others. Without a cache folder, on a folder that cannot
+    be written, or where ``fcntl`` is missing (Windows), the block runs
+    without a lock.
+    """
+    folder = cache_dir() if folder is None else Path(folder)
+    handle = None
+    if folder is not None and fcntl is not None:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            handle = open(folder / f".{name}.lock", "a+b")  # noqa: SIM115 (held across the yield)
+        except OSError:
+            handle = None
+    if handle is None:
+        yield
+        return
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        yield
+    finally:
+        handle.close()  # closing releases the lock
 
 
 def load_at_least(family, k, folder=None):

@@ -356,17 +356,40 @@ def solve_basis(shape: Shape, k: int, spec: SpectralSpec, role: str = "source") 
     # a solver asked for by name gets entries of its own.
     family = _cache.make_key("basis", CACHE_VERSION, shape.fingerprint, spec.side_key(role))
     folder = _cache.cache_dir()
-    if folder is not None:
-        hit = _cache.load_at_least(family, k, folder)
+    hit = _cached_basis(family, k, folder)
+    if hit is not None:
+        return hit
+    if folder is None:
+        return _solved_basis(shape, k, spec, role, solver, None, family)
+    # one process solves a family at a time; one that waited finds the entry there
+    with _cache.lock(family, folder):
+        hit = _cached_basis(family, k, folder)
         if hit is not None:
-            _, arr = hit
-            return LaplaceBasis(
-                arr["eigenvalues"][:k],
-                np.ascontiguousarray(arr["eigenvectors"][:, :k]),
-                arr["mass"],
-                str(arr["solver"]),
-                {"cached": True},
-            )
+            return hit
+        return _solved_basis(shape, k, spec, role, solver, folder, family)
+
+
+def _cached_basis(family, k, folder):
+    """The basis of ``family`` with its first k pairs from the cache, or None."""
+    if folder is None:
+        return None
+    hit = _cache.load_at_least(family, k, folder)
+    if hit is None:
+        return None
+    _, arr = hit
+    return LaplaceBasis(
+        arr["eigenvalues"][:k],
+        np.ascontiguousarray(arr["eigenvectors"][:, :k]),
+        arr["mass"],
+        str(arr["solver"]),
+        {"cached": True},
+    )
+
+
+def _solved_basis(shape, k, spec, role, solver, folder, family):
+    """Solve the basis (see :func:`solve_basis`) and store it in ``folder`` unless None."""
+    layout = shape.solve_layout
+    n_solve = layout.vertices.shape[0]
     mu = measure_of(shape, spec, role)
 
     label = shape.name or "shape"
@@ -387,7 +410,7 @@ def solve_basis(shape: Shape, k: int, spec: SpectralSpec, role: str = "source") 
             warnings.warn(
                 f"{shape!r}: {int(zero.sum())} vertices have zero area (only degenerate faces); they get a negligible mass",
                 MeshWarning,
-                stacklevel=3,
+                stacklevel=4,
             )
         bar.update(1)
         vals, vecs = solve_eigenproblem(W, mu_solve, k, solver=solver, progress=bar)[:2]
@@ -427,5 +450,5 @@ def _expand(shape, layout, vecs, mu_solve):
         parts.append(
             f"{layout.n_duplicates} duplicated vertices (same position) were glued, so seams do not act as boundaries"
         )
-    warnings.warn(f"{shape!r}: " + "; ".join(parts), MeshWarning, stacklevel=4)
+    warnings.warn(f"{shape!r}: " + "; ".join(parts), MeshWarning, stacklevel=5)
     return vecs, mu

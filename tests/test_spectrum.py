@@ -118,6 +118,44 @@ def test_cache_round_trip_and_corrupt_entry(tmp_path, monkeypatch):
     assert np.array_equal(third.eigenvectors, first.eigenvectors)
 
 
+def test_a_basis_another_process_is_solving_is_waited_for_and_loaded(tmp_path, monkeypatch):
+    """While the family's lock is held (a process solving it), a second request waits,
+    then loads the entry that process stored instead of solving it too."""
+    import threading
+
+    monkeypatch.setenv("MAPWIDGET_CACHE", str(tmp_path))
+    shape = datasets.icosphere(2)
+    solved = mw.laplace_basis(shape, 10)
+    entry = next(tmp_path.glob("*.npz"))
+    family = entry.stem.rsplit("-", 1)[0]
+    entry.unlink()
+    waiting = threading.Event()
+    flock = cache.fcntl.flock
+    results = {}
+    with cache.lock(family, tmp_path):
+        # from here on, a request that reaches the lock says so, then blocks on it
+        monkeypatch.setattr(cache.fcntl, "flock", lambda fh, op: (waiting.set(), flock(fh, op)))
+        worker = threading.Thread(target=lambda: results.update(basis=mw.laplace_basis(shape, 10)))
+        worker.start()
+        assert waiting.wait(60), "the second request did not ask for the lock"
+        # what the holder stores while the other waits (marked, to tell it from a solve)
+        cache.store(
+            f"{family}-10",
+            {
+                "eigenvalues": solved.eigenvalues + 1.0,
+                "eigenvectors": solved.eigenvectors,
+                "mass": solved.mass,
+                "solver": np.array(solved.solver),
+            },
+            tmp_path,
+        )
+    worker.join(60)
+    basis = results["basis"]
+    assert basis.info["cached"] is True
+    np.testing.assert_array_equal(basis.eigenvalues, solved.eigenvalues + 1.0)
+    assert [p.name for p in tmp_path.glob("*.npz")] == [entry.name]  # no second entry, nothing else listed
+
+
 def test_cache_checksum_catches_changed_values(tmp_path, monkeypatch):
     monkeypatch.setenv("MAPWIDGET_CACHE", str(tmp_path))
     shape = datasets.icosphere(2)
