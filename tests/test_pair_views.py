@@ -24,7 +24,7 @@ from scipy.spatial.transform import Rotation
 import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.shape import Shape
-from mapwidget.viz.camera import FIT_LIMIT, along_axes, frame, pair_views, rigid_fit, visible
+from mapwidget.viz.camera import FIT_LIMIT, FLOOR_CONE, along_axes, frame, pair_views, rigid_fit, visible
 from mapwidget.viz.display import indicator_paint, pair_frames, texture_paint
 
 Z, Y = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
@@ -102,11 +102,13 @@ def real(data):
 def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
     """Every map with mean error < 0.2 √area (or no truth: camel, identities of poses)."""
     wrong, silent, lying_silent, checked, upright = [], [], [], 0, 0
+    disagree = set()
     for name, s, g, t, up, err in real:
         if err is not None and err >= 0.2:
             continue
         checked += 1
         views = pair_views(s, g, t)
+        disagree |= {name} if "disagree by" in views.note else set()
         upright += (views[0] @ up)[1] >= AGREE_ON_SCREEN
         if (views[0] @ up)[1] < AGREE_ON_SCREEN and not views.note:
             lying_silent.append(name)
@@ -136,6 +138,12 @@ def test_target_up_agrees_with_source_up_on_every_good_real_map(real):
     # a disagreement the picture does not state comes only from the curled poses misread alone
     assert {_pose(n) for n in silent} <= {"cat-07", "lion-07"}, silent
     assert len(silent) <= 4, silent
+    # the pictures that say the two ups disagree through the map: six whose source's contact is
+    # not decisive (more than 78° apart), and four whose source's is and whose target's is not
+    # (more than 90°), of good maps: a pose far from the other, or one of the two misread
+    not_decisive = {f"camel {m}" for m in ("3->9", "5->7", "8->9", "9->8", "8->10")} | {"wks_direct centaur1->centaur0"}
+    decisive = {"camel 1->5", "camel 4->8", "sumner cat-00->06", "sumner lion-00->07"}
+    assert disagree == not_decisive | decisive, sorted(disagree ^ (not_decisive | decisive))
 
 
 def test_a_target_written_in_another_convention_is_drawn_the_same(real):
@@ -182,6 +190,7 @@ def test_a_randomly_turned_source_stands_up_by_its_target_or_says_so(real):
     """A source turned off its file axes: stood up by the target's up through the map, never silently upside down."""
     rng = np.random.default_rng(100)
     upright = upside_down = checked = carried = 0
+    silent = []
     for name, s, g, t, up, err in real:
         if (err is not None and err >= 0.2) or (pair_views(s, g, t)[0] @ up)[1] < AGREE_ON_SCREEN:
             continue  # the maps whose unturned source stands upright (106)
@@ -199,7 +208,12 @@ def test_a_randomly_turned_source_stands_up_by_its_target_or_says_so(real):
         # never silently upside down: a turned source that looks written along its axes by chance
         # is read along them as before, and such a picture may lean, but it is not shown upside down unsaid
         assert lean > -0.5 or views.note, (name, lean)
+        silent += [name] if lean < FLOOR_CONE and not views.note else []
     assert checked >= 100, checked
+    # leaning more than 37° without a note: only copies that look written along their axes by
+    # chance and whose up is within 78° of the target's through the map (90° where their own
+    # contact is decisive): 4 of the 106 (cat2 -> cat0, cat2 -> cat1, gorilla_03 -> man_04, camel 6 -> 3)
+    assert len(silent) <= 4, silent
     # measured: 63 of the 106 upright within 18° (4 of 117 before the target's up was carried), 3
     # upside down, each with a note; 90 of the 106 turned copies do not look written along their axes
     assert upright >= 58 and upside_down <= 5 and carried >= 85, (upright, upside_down, carried)

@@ -34,6 +34,7 @@ __all__ = [
     "ALONG_AXES_DECISIVE",
     "WIDE_CONTACT",
     "FLOOR_CONE",
+    "DISAGREE_DECISIVE",
     "VIEW",
     "visible",
     "FOV",
@@ -263,6 +264,10 @@ MATCH = 0.9
 #: most 3.0 wherever the other shape's evidence was needed (camels, lions lying low)
 #: and at least 5.0 for the standing and rearing Sumner animals.
 DECISIVE = 4.0
+#: A decisive anchor's up (:data:`DECISIVE`) and the other shape's, laid on it by the
+#: fit, are said to disagree below this cosine (90°); an anchor that is not decisive,
+#: below :data:`AGREE` (78°). Either way the frames stay; only the note changes.
+DISAGREE_DECISIVE = 0.0
 #: Point pairs the fit uses at most (every m-th source vertex).
 FIT_SAMPLES = 4000
 #: A mesh counts as written along its file axes when one of its principal axes
@@ -458,10 +463,11 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
        evidence if decisive, else pooled with the anchor's in its frame), laid
        on it by the fit and then onto the anchor's own floor within 37°
        (:data:`FLOOR_CONE`), and the note says so; when neither shape looks
-       written along its axes, the note says the up is a guess. When both do,
-       the anchor's own evidence is not decisive, and the other's up laid on
-       the anchor by the fit is more than 78° from the anchor's, the note says
-       by how much they disagree.
+       written along its axes, the note says the up is a guess. When both do
+       and the other's up laid on the anchor by the fit is more than 78° from
+       the anchor's (90° when the anchor's own evidence is decisive,
+       :data:`DISAGREE_DECISIVE`; when both shapes' evidence is decisive, step
+       3's note says it), the note says by how much they disagree.
     3. The other shape stands on the file axis the fit lays on the anchor's
        up, or on its own axis if the fit puts that within 78° of the anchor's
        up (cosine ≥ :data:`AGREE`) and it gives at least as much ground as the
@@ -551,12 +557,14 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
                 said = f"{anchor} stood up as the map lays the {name}'s up: its own file axes look turned (pass up=)"
             else:
                 said = f"{anchor}'s up is a guess: neither shape's file axes look upright (pass up=)"
-        elif not _decisive(own_first) and second_along:
-            # both read along their file axes, the anchor's own evidence not decisive: when the
-            # other's up, laid on the anchor by the fit, is more than 78° away, one of the two
-            # is misread (or the poses differ that much), and the picture says so
+        elif second_along and not (_decisive(own_first) and _decisive(second_evidence)):
+            # both read along their file axes: when the other's up, laid on the anchor by the
+            # fit, is more than 78° from the anchor's (more than 90° when the anchor's own
+            # evidence is decisive: a decisive stance can lean by the pose, not point below the
+            # other's horizon), one of the two is misread (or the poses differ that much), and
+            # the picture says so; when both are decisive, the other shape's note says it
             carried = R @ _axis_vector(_other_up(first, second_evidence, R))
-            if float(carried @ _axis_vector(first_up)) < AGREE:
+            if float(carried @ _axis_vector(first_up)) < (DISAGREE_DECISIVE if _decisive(own_first) else AGREE):
                 apart = _degrees(carried, _axis_vector(first_up))
                 said = f"{anchor}'s up and the {name}'s disagree by {apart:.0f}° through the map (pass up=)"
     anchored = frame(first_up)
