@@ -8,6 +8,7 @@ The eigenvectors are F-orthonormal (``Φᵀ F Φ = I``) and their signs are fixe
 from __future__ import annotations
 
 import warnings
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -359,14 +360,10 @@ def solve_basis(shape: Shape, k: int, spec: SpectralSpec, role: str = "source") 
     hit = _cached_basis(family, k, folder)
     if hit is not None:
         return hit
-    if folder is None:
-        return _solved_basis(shape, k, spec, role, solver, None, family)
     # one process solves a family at a time; one that waited finds the entry there
-    with _cache.lock(family, folder):
+    with nullcontext() if folder is None else _cache.lock(family, folder):
         hit = _cached_basis(family, k, folder)
-        if hit is not None:
-            return hit
-        return _solved_basis(shape, k, spec, role, solver, folder, family)
+        return hit if hit is not None else _solved_basis(shape, k, spec, role, solver, folder, family)
 
 
 def _cached_basis(family, k, folder):

@@ -20,10 +20,12 @@ os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 #: the order they are handed out. scripts/test.sh passes ``--no-loadscope-reorder``, so
 #: the groups go to the workers in collection order, and these come first: handed out
 #: last (xdist orders by number of tests otherwise, and these have one or a few), one
-#: worker ran them alone for the run's last 140 s while the other sat idle.
+#: worker ran them alone for the run's last ~130 s while the other sat idle.
+#: The tutorials run in Notebook 7 (their order is turned below).
+TUTORIALS_IN_NOTEBOOK = "tests/test_browser_notebooks.py:notebook"
 LONGEST_FIRST = (
     "tests/test_browser_notebooks.py:lab",
-    "tests/test_browser_notebooks.py:notebook",
+    TUTORIALS_IN_NOTEBOOK,
     "tests/test_browser.py:notebook",
     "tests/test_browser.py:lab",
     "tests/test_browser_static.py:notebook",
@@ -60,23 +62,16 @@ def pytest_collection_modifyitems(config, items):
     # The two front ends run every tutorial at the same time on two workers. Notebook 7
     # starts halfway through the list and wraps around, so that the second to reach a
     # notebook finds its bases in the shared cache instead of solving them at the same
-    # moment as the first (in opposite orders the two met at the middle one, 06, the
-    # tutorial with the largest bases).
+    # moment as the first (in opposite orders the two reach the middle one, 06, the
+    # tutorial with the largest bases, at the same position).
     notebook = [
         i
         for i, item in enumerate(items)
-        if _front_end(item) == "notebook" and "path" in item.callspec.params and groups[item.nodeid] == LONGEST_FIRST[1]
+        if groups[item.nodeid] == TUTORIALS_IN_NOTEBOOK and "path" in item.callspec.params
     ]
     half = len(notebook) // 2
     for i, item in zip(notebook, [items[i] for i in notebook[half:] + notebook[:half]]):
         items[i] = item
-
-
-def _front_end(item):
-    callspec = getattr(item, "callspec", None)
-    if item.get_closest_marker("ui") is None or callspec is None:
-        return None
-    return callspec.params.get("server")
 
 
 @pytest.fixture(autouse=True)
