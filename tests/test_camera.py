@@ -4,11 +4,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import trimesh
+from scipy.spatial.transform import Rotation
 
 import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.shape import Shape
-from mapwidget.viz.camera import UP_AXES, checked_up, unit_frame, up_axis, upright
+from mapwidget.viz.camera import UP_AXES, axis_alignment, checked_up, unit_frame, up_axis, upright
 from mapwidget.viz.static import DEFAULT_AZIM, _plot_coordinates, facing_azimuth
 
 
@@ -107,3 +109,16 @@ def test_plot_analysis_marks_points_and_rejects_bad_ones(tmp_path):
         mw.plot_analysis(a, points=[d.source.n_vertices])
     with pytest.raises(ValueError, match="up must be one of"):
         mw.plot_analysis(a, up="sideways")
+
+
+def test_axis_alignment_is_the_cosine_of_the_nearest_principal_axis():
+    """An ellipsoid with three distinct semi-axes, turned: its principal axes are the
+    rotation's columns, so the alignment is the largest |entry| of the rotation."""
+    sphere = trimesh.creation.icosphere(subdivisions=4)
+    ellipsoid = sphere.vertices * [3.0, 1.5, 0.6]
+    assert axis_alignment(ellipsoid, sphere.faces) == pytest.approx(1.0, abs=1e-9)
+    for seed in range(3):
+        turn = Rotation.random(random_state=seed).as_matrix()
+        got = axis_alignment(ellipsoid @ turn.T, sphere.faces)
+        assert got == pytest.approx(np.abs(turn).max(), abs=1e-6)
+        assert got < 0.999  # turned off its axes

@@ -30,6 +30,7 @@ __all__ = [
     "rigid_fit",
     "FIT_LIMIT",
     "along_axes",
+    "axis_alignment",
     "ALONG_AXES",
     "ALONG_AXES_DECISIVE",
     "WIDE_CONTACT",
@@ -333,6 +334,20 @@ def rigid_fit(points, partners, *, keep=FIT_KEEP, rounds=FIT_ROUNDS):
     return R, float(np.sqrt((gap[kept] ** 2).mean()))
 
 
+def axis_alignment(vertices, faces) -> float:
+    """Cosine between a file axis and the area-weighted principal axis nearest it (1: along it).
+
+    What :func:`along_axes` reads first: a mesh written along its file axes has
+    a principal axis on one of them.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    area = face_areas(v, faces)
+    centre = v[np.asarray(faces)].mean(axis=1)
+    spread = centre - (centre * area[:, None]).sum(0) / max(float(area.sum()), 1e-300)
+    _, axes = np.linalg.eigh((spread * area[:, None]).T @ spread)
+    return float(np.abs(axes).max())
+
+
 def along_axes(vertices, faces, *, evidence=None) -> bool:
     """True when a mesh looks written along its file axes (:data:`ALONG_AXES`, :data:`ALONG_AXES_DECISIVE`,
     :data:`WIDE_CONTACT`).
@@ -344,11 +359,7 @@ def along_axes(vertices, faces, *, evidence=None) -> bool:
     ``evidence``: the mesh's :func:`_contact`, when the caller has it already.
     """
     v = np.asarray(vertices, dtype=np.float64)
-    area = face_areas(v, faces)
-    centre = v[np.asarray(faces)].mean(axis=1)
-    spread = centre - (centre * area[:, None]).sum(0) / max(float(area.sum()), 1e-300)
-    _, axes = np.linalg.eigh((spread * area[:, None]).T @ spread)
-    nearest = float(np.abs(axes).max())  # the principal axis nearest a file axis
+    nearest = axis_alignment(v, faces)
     if nearest >= ALONG_AXES:
         return True
     if evidence is None:
