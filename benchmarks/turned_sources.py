@@ -93,9 +93,7 @@ def main():
     for name, source, target, t, up, _ in maps:
         for shape in (source, target):
             meshes.setdefault(id(shape), principal_angle(shape))
-        step = max(1, source.n_vertices // camera.FIT_SAMPLES)
-        rows = np.arange(0, source.n_vertices, step)
-        R, _ = camera.rigid_fit(source.vertices[rows], target.vertices[t[rows]])
+        R, _ = camera.rigid_fit(*camera._fit_pairs(source, target, t))
         carried.append((camera._degrees(R @ up, up), name))
     shared = np.array(sorted(meshes.values()))
     print(

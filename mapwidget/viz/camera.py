@@ -455,6 +455,12 @@ def _axis_vector(up):
     return frame(up)[1]  # row 1 of a frame: the shape's direction shown as screen up
 
 
+def _fit_pairs(source, target, t):
+    """The point pairs :func:`pair_views` fits: every m-th source vertex and its image (at most :data:`FIT_SAMPLES`)."""
+    rows = np.arange(0, source.n_vertices, max(1, source.n_vertices // FIT_SAMPLES))
+    return source.vertices[rows], target.vertices[t[rows]]
+
+
 def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
     """View frames of two shapes a map joins: the anchor upright, the other turned to match it.
 
@@ -520,10 +526,7 @@ def pair_views(source, target, t, *, up=None, anchor="source") -> PairViews:
             f"map has {t.size} entries but the source shape has {source.n_vertices} vertices; "
             "pair_views needs the map source -> target"
         )
-    t = t.astype(np.int64)
-    step = max(1, source.n_vertices // FIT_SAMPLES)
-    rows = np.arange(0, source.n_vertices, step)
-    points, partners = source.vertices[rows], target.vertices[t[rows]]
+    points, partners = _fit_pairs(source, target, t.astype(np.int64))
     first, second = (source, target) if anchor == "source" else (target, source)
     # R takes the second shape's coordinates to the anchor's
     R, rms = rigid_fit(points, partners) if anchor == "source" else rigid_fit(partners, points)
