@@ -340,7 +340,15 @@ def require_chromium():
 
 
 def launch_chromium(playwright):
-    """Headless Debian Chromium with software WebGL (SwiftShader), quiet about updates."""
+    """Headless Debian Chromium with software WebGL (SwiftShader), quiet about updates.
+
+    WebGL canvases draw through SwiftShader; the page itself is composited by
+    Chromium's software compositor (``--disable-gpu-compositing``). Compositing
+    every page through SwiftShader as well cost the GPU process most of the CPU
+    the browser tests took (about 460 of 700 CPU-seconds in one CI run), and
+    kept it busy redrawing an idle JupyterLab page (10 % of a core); the
+    canvases' pictures are the same.
+    """
     return playwright.chromium.launch(
         executable_path=CHROMIUM,
         headless=True,
@@ -349,6 +357,7 @@ def launch_chromium(playwright):
             "--use-gl=angle",
             "--use-angle=swiftshader",
             "--enable-unsafe-swiftshader",
+            "--disable-gpu-compositing",
             "--disable-background-networking",
             "--disable-component-update",
             "--disable-sync",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 from importlib import resources
@@ -14,9 +13,8 @@ import pytest
 import mapwidget as mw
 from mapwidget import datasets
 
-from helpers import PIXELS, wait_for_draw
+from helpers import PIXELS, launch_chromium, require_chromium, wait_for_draw
 
-CHROMIUM = os.environ.get("MAPWIDGET_CHROMIUM", "/usr/bin/chromium")
 NAME = "<img src=x onerror=alert(1)>"
 
 
@@ -59,19 +57,23 @@ def test_the_page_is_self_contained(page_file):
         mw.save_html(analysis, path.parent / "missing" / "x.html")
 
 
+def _page_said(message):
+    """An error or warning of the page itself. The GL driver's performance notes are left out:
+    reading a WebGL canvas back into a 2D one (this test's :data:`helpers.PIXELS`) stalls a
+    software-composited browser (helpers.launch_chromium) and says so, whatever the page does."""
+    if message.type not in ("error", "warning"):
+        return False
+    return not (message.text.startswith("[.WebGL-") and "GL Driver Message (OpenGL, Performance" in message.text)
+
+
 @pytest.mark.ui
 def test_the_page_works_offline_in_chromium(page_file):
-    if not Path(CHROMIUM).exists():
-        pytest.fail(f"{CHROMIUM} is missing: scripts/test.sh installs Debian's chromium")
+    require_chromium()
     from playwright.sync_api import sync_playwright
 
     path, analysis = page_file
     with sync_playwright() as p:
-        browser = p.chromium.launch(
-            executable_path=CHROMIUM,
-            headless=True,
-            args=["--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
-        )
+        browser = launch_chromium(p)
         context = browser.new_context()
         outside = []
 
@@ -87,7 +89,7 @@ def test_the_page_works_offline_in_chromium(page_file):
         errors, dialogs, console_errors = [], [], []
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.on("dialog", lambda dialog: (dialogs.append(dialog.message), dialog.dismiss()))
-        page.on("console", lambda m: console_errors.append(m.text) if m.type in ("error", "warning") else None)
+        page.on("console", lambda m: console_errors.append(m.text) if _page_said(m) else None)
         page.goto(path.as_uri())
         draws = wait_for_draw(page)
         source, target = page.evaluate(PIXELS, "canvas-source"), page.evaluate(PIXELS, "canvas-target")
