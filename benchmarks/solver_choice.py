@@ -6,8 +6,10 @@ the ratios that set the constants of :mod:`mapwidget.solvers`:
 1. ``DENSE_MAX``: dense LAPACK against eigsh on flat grids of 500 to 2,500
    vertices, k = 30 and 100.
 2. ``SLICING_MIN_WORK``: eigsh against slicing (two workers, already started)
-   on real meshes of 5k, 28k and 52k vertices, k = 30, 60 and 100; the time to
-   start the two workers is measured once, first, and printed beside them.
+   on real meshes of 5k, 28k and 52k vertices, k = 30, 60 and 100, and on flat
+   curved grids of 1.5k to 10k vertices with k = 150 to 1,000 (the default
+   k_source of an analysis at k = 15 to 100); the time to start the two workers
+   is measured once, first, and printed beside them.
 3. ``BAND_SIZE`` and ``BAND_OVERLAP``: slicing at k = 100 and 300 on the 52k
    david with bands of 15 to 50 pairs, and at k = 300 on four meshes with
    overlaps of 0.15 and 0.2; each row says how many bands each round solved
@@ -81,18 +83,24 @@ def eigsh_against_slicing():
     cold = time.perf_counter() - start
     warm = _best(lambda: solvers.slicing_eigenpairs(W, mass, 60, n_jobs=2), repeat=1)
     print(f"starting the two workers: {cold - warm:.2f} s (first slicing call {cold:.2f} s, the next {warm:.2f} s)")
-    print("| mesh | vertices | k | vertices x k | eigsh (s) | slicing (s) | eigsh / slicing |")
-    print("|---|---|---|---|---|---|---|")
-    for mesh in ("tosca5k/david0", "cat0", "david0"):
-        W, mass = _problem(mesh)
-        for k in (30, 60, 100):
-            eigsh = _best(lambda W=W, mass=mass, k=k: solvers.solve_eigenproblem(W, mass, k, solver="eigsh"))
-            slicing = _best(lambda W=W, mass=mass, k=k: solvers.solve_eigenproblem(W, mass, k, solver="slicing"))
-            n = W.shape[0]
-            print(
-                f"| {mesh} | {n} | {k} | {n * k / 1e6:.1f} M | {eigsh:.2f} | {slicing:.2f} | {eigsh / slicing:.2f} |",
-                flush=True,
-            )
+    print("| mesh | vertices | k | vertices x k² | auto | eigsh (s) | slicing (s) | eigsh / slicing |")
+    print("|---|---|---|---|---|---|---|---|")
+    cases = [(mesh, k) for mesh in ("tosca5k/david0", "cat0", "david0") for k in (30, 60, 100)]
+    cases += [
+        (n, k)
+        for n, ks in ((1500, (200, 400, 700)), (2600, (300, 500, 1000)), (5000, (200, 300)), (10000, (150, 250)))
+        for k in ks
+    ]
+    for mesh, k in cases:
+        W, mass = _problem(mesh) if isinstance(mesh, str) else _grid(mesh)
+        eigsh = _best(lambda W=W, mass=mass, k=k: solvers.solve_eigenproblem(W, mass, k, solver="eigsh"))
+        slicing = _best(lambda W=W, mass=mass, k=k: solvers.solve_eigenproblem(W, mass, k, solver="slicing"))
+        n = W.shape[0]
+        name = mesh if isinstance(mesh, str) else "grid"
+        print(
+            f"| {name} | {n} | {k} | {n * k * k / 1e6:.0f} M | {solvers.resolve_solver(n, k)} | {eigsh:.2f} | {slicing:.2f} | {eigsh / slicing:.2f} |",
+            flush=True,
+        )
 
 
 def band_sizes():

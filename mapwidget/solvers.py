@@ -9,8 +9,8 @@ This is the one table of the values that every ``solver=`` option accepts
 =============  ===============================================================
 ``"auto"``     ``"dense"`` for meshes of at most ``DENSE_MAX`` (1000) vertices or
                when nearly all pairs are asked for; ``"slicing"`` for more than
-               ``BAND_SIZE`` (25) pairs where vertices x pairs reach
-               ``SLICING_MIN_WORK`` (3 million); ``"eigsh"`` otherwise
+               ``BAND_SIZE`` (25) pairs where vertices x pairs² reach
+               ``SLICING_MIN_WORK`` (250 million); ``"eigsh"`` otherwise
 ``"dense"``    LAPACK on the full matrix; small meshes only (up to 20,000); no
                factorisation
 ``"eigsh"``    ARPACK in shift-invert mode about one shift near 0, as in pyFM,
@@ -76,9 +76,12 @@ BAND_OVERLAP = 0.2
 #: With two workers or more, k <= 2 * BAND_SIZE pairs are solved in one round of
 #: two bands of ``k / FIRST_ROUND`` pairs each.
 FIRST_ROUND = 1.65
-#: ``"auto"`` slices (beyond BAND_SIZE pairs) from this many vertices x pairs on:
-#: below, the bands save less than starting the two workers costs (about 0.8 s).
-SLICING_MIN_WORK = 3_000_000
+#: ``"auto"`` slices (beyond BAND_SIZE pairs) from this many vertices x pairs² on: one
+#: ARPACK run's re-orthogonalisation grows with n k², and below this the bands save less
+#: than starting the two workers costs (about 0.9 s). Counted as vertices x pairs (3 M
+#: before 0.2.0), 1,000 pairs of a 2,562-vertex mesh went to eigsh: 21 s against slicing's
+#: 1.1 s (benchmarks/solver_choice.py, part 2).
+SLICING_MIN_WORK = 250_000_000
 
 
 #: Entries within this relative distance of a column's largest magnitude tie
@@ -123,7 +126,7 @@ def resolve_solver(n, k, solver="auto"):
             return "dense"
         # slicing runs two bands at once where there are two bands' worth of pairs and
         # enough work to pay for starting the workers (benchmarks/solver_choice.py)
-        return "slicing" if k > BAND_SIZE and n * k >= SLICING_MIN_WORK else "eigsh"
+        return "slicing" if k > BAND_SIZE and n * k * k >= SLICING_MIN_WORK else "eigsh"
     return solver
 
 

@@ -215,11 +215,12 @@ def test_bases_are_the_same_under_one_and_two_blas_threads(mesh, k, solver, requ
         (solvers.DENSE_MAX, 30, "dense"),  # small mesh
         (5000, 4999, "dense"),  # nearly every pair
         (solvers.DENSE_MAX + 1, 30, "eigsh"),
-        (5000, 100, "eigsh"),  # 0.5 M: starting the workers would cost more than the bands save
-        (200000, solvers.BAND_SIZE, "eigsh"),  # one band's worth: nothing to run at once
-        (200000, solvers.BAND_SIZE + 1, "slicing"),
-        (30000, 100, "slicing"),  # 3 M
-        (29999, 100, "eigsh"),
+        (5000, 100, "eigsh"),  # 50 M: starting the workers would cost more than the bands save
+        (2562, 1000, "slicing"),  # the demo creature's default k_source at k = 100: eigsh took 21 s
+        (2000000, solvers.BAND_SIZE, "eigsh"),  # one band's worth: nothing to run at once
+        (2000000, solvers.BAND_SIZE + 1, "slicing"),
+        (25000, 100, "slicing"),  # 250 M
+        (24999, 100, "eigsh"),
     ],
 )
 def test_auto_picks_the_solver_by_its_rule(n, k, expected):
