@@ -85,22 +85,19 @@ def eigsh_against_slicing():
     print(f"starting the two workers: {cold - warm:.2f} s (first slicing call {cold:.2f} s, the next {warm:.2f} s)")
     print("| mesh | vertices | k | vertices x k² | auto | eigsh (s) | slicing (s) | eigsh / slicing |")
     print("|---|---|---|---|---|---|---|---|")
-    cases = [(mesh, k) for mesh in ("tosca5k/david0", "cat0", "david0") for k in (30, 60, 100)]
-    cases += [
-        (n, k)
-        for n, ks in ((1500, (200, 400, 700)), (2600, (300, 500, 1000)), (5000, (200, 300)), (10000, (150, 250)))
-        for k in ks
-    ]
-    for mesh, k in cases:
+    meshes = [(mesh, (30, 60, 100)) for mesh in ("tosca5k/david0", "cat0", "david0")]
+    meshes += [(1500, (200, 400, 700)), (2600, (300, 500, 1000)), (5000, (200, 300)), (10000, (150, 250))]
+    for mesh, ks in meshes:  # each mesh loaded (or each grid built) once for its rows
         W, mass = _problem(mesh) if isinstance(mesh, str) else _grid(mesh)
-        eigsh = _best(lambda W=W, mass=mass, k=k: solvers.solve_eigenproblem(W, mass, k, solver="eigsh"))
-        slicing = _best(lambda W=W, mass=mass, k=k: solvers.solve_eigenproblem(W, mass, k, solver="slicing"))
         n = W.shape[0]
         name = mesh if isinstance(mesh, str) else "grid"
-        print(
-            f"| {name} | {n} | {k} | {n * k * k / 1e6:.0f} M | {solvers.resolve_solver(n, k)} | {eigsh:.2f} | {slicing:.2f} | {eigsh / slicing:.2f} |",
-            flush=True,
-        )
+        for k in ks:
+            eigsh = _best(lambda W=W, mass=mass, k=k: solvers.solve_eigenproblem(W, mass, k, solver="eigsh"))
+            slicing = _best(lambda W=W, mass=mass, k=k: solvers.solve_eigenproblem(W, mass, k, solver="slicing"))
+            print(
+                f"| {name} | {n} | {k} | {n * k * k / 1e6:.0f} M | {solvers.resolve_solver(n, k)} | {eigsh:.2f} | {slicing:.2f} | {eigsh / slicing:.2f} |",
+                flush=True,
+            )
 
 
 def band_sizes():
