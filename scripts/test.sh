@@ -33,7 +33,8 @@ fi
 # Two workers (pytest-xdist): one test file per group, each browser module once per
 # front end, the longest groups handed out first (--no-loadscope-reorder keeps the
 # order conftest gives them). A third worker was tried and the run was no faster
-# (22.8 minutes in all): the browsers and kernels then compete for the two cores. The slowest tests are listed at the end of each run.
+# (22.8 minutes in all): the browsers and kernels then compete for the two cores.
+# The slowest tests are listed at the end of each run.
 # A checked output that depends on the BLAS thread count must fail here, not on
 # someone else's machine: the tutorials' checked cells are compared under both
 # settings. The workers have one BLAS thread each (two workers with two threads each

@@ -17,10 +17,11 @@ os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 #: Groups that take longest on two workers (``--durations`` of scripts/test.sh's run; at
 #: 64d24f5: the tutorials in the browser about 160 s per front end, a fresh venv with the
 #: lowest dependencies 75 s, Binder's 57 s; then the widget and unrun-notebook browser
-#: modules), in the order they are handed out. scripts/test.sh passes ``--no-loadscope-reorder``, so
-#: the groups go to the workers in collection order, and these come first: handed out
-#: last (xdist orders by number of tests otherwise, and these have one or a few), one
-#: worker ran them alone for the run's last ~130 s while the other sat idle.
+#: modules), in the order they are handed out. scripts/test.sh passes
+#: ``--no-loadscope-reorder``, so the groups go to the workers in collection order, and
+#: these come first: handed out last (xdist orders by number of tests otherwise, and these
+#: have one or a few), one worker ran them alone for the run's last ~130 s while the other
+#: sat idle.
 LONGEST_FIRST = (
     "tests/test_browser_notebooks.py:lab",
     "tests/test_browser_notebooks.py:notebook",

@@ -346,9 +346,8 @@ def launch_chromium(playwright):
     Chromium's software compositor (``--disable-gpu-compositing``). Compositing
     every page through SwiftShader as well cost the GPU process most of the CPU
     the browser tests took (about 460 of 700 CPU-seconds in one CI run), and
-    kept it busy redrawing an idle JupyterLab page (10 % of a core). The
-    canvases still draw through SwiftShader, and the tests' pixel checks and
-    screenshots are unchanged in what they show.
+    kept it busy redrawing an idle JupyterLab page (10 % of a core); the tests'
+    pixel checks and screenshots show the same with either.
     """
     return playwright.chromium.launch(
         executable_path=CHROMIUM,
