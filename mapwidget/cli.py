@@ -27,6 +27,7 @@ from .evaluation import ROW_FIELDS, evaluate, rank_correlation, read_pairs
 from .io import load_map, load_shape, map_from_vts, save_analysis
 from .measures import MEASURES
 from .metrics import detection_auc, error_curve
+from .orientation import VERDICTS
 
 __all__ = ["main", "build_parser"]
 
@@ -233,13 +234,6 @@ def _check_report_path(path):
     _check_folder("--output", path)
 
 
-_VERDICT_LINE = {
-    "kept": ": orientation kept (not flipped)",
-    "unclear": ": orientation UNCLEAR, between kept and mirrored (see the orientation band in mapwidget.diagnosis)",
-    "mirrored": ": the map MIRRORS the shape (flipped)",
-}
-
-
 def _diagnose(args):
     _checked_up(args)
     if args.output:
@@ -266,7 +260,7 @@ def _diagnose(args):
     lines.append(
         f"orientation: {100 * d.orientation:.1f}% of source triangles reversed"
         + (f", {100 * d.reverse_orientation:.1f}% of the reverse map's" if d.reverse_orientation is not None else "")
-        + _VERDICT_LINE[d.verdict]
+        + f": {VERDICTS[d.verdict]}"
     )
     curve = None
     if truth is not None:

@@ -10,7 +10,7 @@ from mapwidget.axes import UP_AXES, checked_up
 from mapwidget.config import up_setting
 from mapwidget.shape import Shape
 from mapwidget.viz.camera import DEFAULT_AZIM, GUESSED, auto_up, facing_azimuth, frame, standing, unit_frame, upright
-from mapwidget.viz.static import _plot_coordinates
+from mapwidget.viz.mpl import plot_coordinates
 
 
 def figure_on_legs():
@@ -121,7 +121,7 @@ def test_real_meshes_stand_on_their_file_up_or_say_it_is_a_guess(data):
 def test_a_figure_turns_each_shape_to_its_hot_spot():
     sphere = datasets.icosphere(3)
     x = sphere.vertices[:, 0]
-    p = _plot_coordinates(sphere.vertices)
+    p = plot_coordinates(sphere.vertices)
     azim = facing_azimuth(p, np.where(x > 0.8, 1.0, 0.0), sphere.faces)  # a spot at +x
     assert min(abs(azim % 360), 360 - azim % 360) <= 20  # the camera looks from +x
     hot_front = np.where(sphere.vertices[:, 2] > 0.8, 1.0, 0.0)  # +z of the file is -y in plot coordinates

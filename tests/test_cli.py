@@ -132,7 +132,7 @@ def test_diagnose_prints_regions_orientation_and_truth(diag_files):
     assert done.returncode == 0, done.stderr
     out = done.stdout
     assert "region 1:" in out and "-> " in out
-    assert "orientation: " in out and "orientation kept (not flipped)" in out
+    assert "orientation: " in out and "reversed: orientation kept" in out
     # the truth line: the planted patch is the only wrong part, so the score finds it
     line = next(x for x in out.splitlines() if x.startswith("ground truth at"))
     auc = float(line.rsplit(" ", 1)[1])
@@ -151,7 +151,7 @@ def test_diagnose_png_and_mirror_verdict(diag_files, tmp_path):
         "diagnose", folder / "m.off", folder / "m.off", tmp_path / "mirror.txt", "--quiet", "-o", tmp_path / "r.png"
     )
     assert done.returncode == 0, done.stderr
-    assert "MIRRORS the shape (flipped)" in done.stdout
+    assert "FLIPPED (mirrors the shape)" in done.stdout
     assert (tmp_path / "r.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

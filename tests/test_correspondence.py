@@ -243,20 +243,20 @@ def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypa
     ends = {"stretch": 0, "shrink": a.k - 1}
     assert a.singular_values[0] > 1 > a.singular_values[-1]
     drawn = []
-    original = mw.viz.static.draw_shape
+    original = mw.viz.mpl.draw_shape
 
     def spy(ax, shape, values, *args, **kwargs):
         drawn.append(np.array(values))
         return original(ax, shape, values, *args, **kwargs)
 
-    monkeypatch.setattr(mw.viz.static, "draw_shape", spy)
+    monkeypatch.setattr(mw.viz.mpl, "draw_shape", spy)
     ins = mw.MapInspector(a)
     comp = mw.CompareInspector(demo.source, demo.target, {"demo": demo.map, "again": demo.map}, k=20)
     page = mw.viz.html.page(a, n_functions=2)
     states = {
-        st["selected"]: st
-        for st in json.loads(re.search(r'id="data">(.*?)</script>', page).group(1))["states"]
-        if st["group"] == "indicators"
+        pic["chart"]["selected"]: pic
+        for pic in json.loads(re.search(r'id="data">(.*?)</script>', page).group(1))["pictures"]
+        if pic["group"] == "indicators"
     }
     registered = {}
 
@@ -273,7 +273,7 @@ def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypa
     monkeypatch.setitem(sys.modules, "polyscope", types.SimpleNamespace(register_surface_mesh=lambda n, v, f: Mesh(n)))
     mw.to_polyscope(a, r=1, init=False)
     for end, j in ends.items():
-        rule = mw.viz.display.indicator_paint(a, j)
+        rule = mw.viz.paints.indicator_paint(a, j)
         expected = (rule.source, rule.target)
         drawn.clear()
         plt.close(mw.plot_analysis(a, index=j))
@@ -281,8 +281,8 @@ def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypa
         ins.end, ins.index = end, 1
         comp.end, comp.index = end, 1
         # the page carries colours (RGB bytes): the same values through the same colour map and range
-        for role, rgb in zip(("source", "target"), rule.colors()):
-            page_rgb = np.frombuffer(base64.b64decode(states[j]["colors"][role]), dtype=np.uint8).reshape(-1, 3)
+        for n, rgb in enumerate(rule.colors()):  # source, target
+            page_rgb = np.frombuffer(base64.b64decode(states[j]["panes"][n]["colors"]), dtype=np.uint8).reshape(-1, 3)
             np.testing.assert_array_equal(page_rgb, np.rint(np.clip(rgb, 0, 1) * 255), err_msg=f"HTML page, {end}")
         ply = []
         for role in ("source", "target"):
@@ -306,5 +306,5 @@ def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypa
     # the shrink end shows the smooth counterpart, not the pull-back
     j = ends["shrink"]
     smooth = a.source_basis.eigenvectors @ a.U[:, j]
-    np.testing.assert_allclose(mw.viz.display.indicator_paint(a, j).source, smooth)
+    np.testing.assert_allclose(mw.viz.paints.indicator_paint(a, j).source, smooth)
     assert not np.allclose(smooth, a.indicators(j).source_functions[:, 0])

@@ -181,7 +181,7 @@ def test_compare_inspector_one_scale(demo):
         assert ins.status.value == ""
     ins.view = "score"
     values = ins.current_values()
-    lo, hi = mw.viz.static.score_range(np.concatenate([v[0] for v in values]))
+    lo, hi = mw.viz.paints.score_range(np.concatenate([v[0] for v in values]))
     expected = mw.viz.colors.to_rgb(values[1][0], lo, hi, mw.viz.colors.SCORE_CMAP)
     assert np.abs(ins.source_views[1].colors.array / 255.0 - expected).max() < 0.01
     assert "median score" in ins.readouts[0].value

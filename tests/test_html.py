@@ -150,12 +150,12 @@ def test_inspector_save_html_starts_at_its_view(tmp_path):
     import json
 
     payload = json.loads(data)
-    shown = payload["states"][payload["start"]]
+    shown = payload["pictures"][payload["start"]]
     assert shown["bar"]["cmap"] == "viridis" and "viridis" in payload["luts"]
-    assert shown["selected"] == ins.analysis.k - 1
-    assert np.allclose(payload["singular_values"], ins.analysis.singular_values)
+    assert shown["chart"]["selected"] == ins.analysis.k - 1
+    assert np.allclose(shown["chart"]["values"], ins.analysis.singular_values)
     # the inspector's page carries its other views too
-    assert {"global view (XYZ colour transfer)", "regions", "score"} <= {s["label"] for s in payload["states"]}
+    assert {"global view (XYZ colour transfer)", "regions", "score"} <= {p["title"] for p in payload["pictures"]}
 
 
 def test_the_viewer_script_is_valid_javascript():

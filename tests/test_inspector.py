@@ -102,7 +102,7 @@ def test_callback_error_is_shown_and_widget_stays_usable(demo, monkeypatch):
     def boom(*args, **kwargs):
         raise RuntimeError("planted failure")
 
-    monkeypatch.setattr(type(ins), "paint", lambda self: boom())  # what every redraw of the colours asks
+    monkeypatch.setattr(type(ins), "picture", lambda self: boom())  # what every redraw asks
     ins.index = 3
     assert "planted failure" in ins.status.value
     monkeypatch.undo()
@@ -387,8 +387,8 @@ def test_a_scale_change_clamps_the_index_and_draws_once(demo, monkeypatch):
     ins.k = 20
     ins.index = 18
     draws = []
-    original = type(ins).paint
-    monkeypatch.setattr(type(ins), "paint", lambda self: (draws.append(1), original(self))[1])
+    original = type(ins).picture
+    monkeypatch.setattr(type(ins), "picture", lambda self: (draws.append(1), original(self))[1])
     ins.k = 10
     assert ins.index == 10 and ins.index_slider.value == 10 and ins.index_slider.max == 10
     assert draws == [1]

@@ -116,17 +116,18 @@ def test_html_gives_the_inspectors_page_in_its_state(host, demo):
     assert WIDGET not in bundle and "image/png" in bundle and bundle["text/plain"] == repr(ins)
     text, data = _page(bundle)
     assert "http://" not in text.split("<script>")[0] and "THREE" in text
-    labels = [s["label"] for s in data["states"]]
-    assert data["states"][data["start"]]["selected"] == ins.selected_index == 2  # indicator 3 as set from Python
+    labels = [p["title"] for p in data["pictures"]]
+    start = data["pictures"][data["start"]]
+    assert start["chart"]["selected"] == ins.selected_index == 2  # indicator 3 as set from Python
     assert "global view (XYZ colour transfer)" in labels and "regions" in labels and "score" in labels
-    assert [p["id"] for p in data["panes"]] == ["source", "target"] and data["panes"][0]["name"] == NAME
-    np.testing.assert_allclose(data["singular_values"], ins.analysis.singular_values)
+    assert [s["id"] for s in data["shapes"]] == ["source", "target"] and data["shapes"][0]["name"] == NAME
+    np.testing.assert_allclose(start["chart"]["values"], ins.analysis.singular_values)
     # the page shows what the inspector paints: the colours of the current state are its colours
-    shown = np.frombuffer(__import__("base64").b64decode(data["states"][data["start"]]["colors"]["source"]), np.uint8)
+    shown = np.frombuffer(__import__("base64").b64decode(start["panes"][0]["colors"]), np.uint8)
     np.testing.assert_array_equal(shown.reshape(-1, 3), ins.source_view.colors.array)
     ins.view = "score"  # displayed again: the new state
     _, data = _page(ins._repr_mimebundle_())
-    assert data["states"][data["start"]]["label"] == "score"
+    assert data["pictures"][data["start"]]["title"] == "score"
     ins.view = "indicators"
     # a name with markup is text: escaped in the srcdoc attribute, and data in the page
     assert "<img src=x" not in bundle["text/html"] and "<img src=x" not in text.split("<script")[0]
@@ -137,14 +138,16 @@ def test_compare_and_collection_inspectors_render_as_pages(host, demo):
     mw.renderers.default = "html"
     comp = mw.CompareInspector(d.source, d.target, {"demo": d.map, "identity": np.arange(d.source.n_vertices)}, k=10)
     _, data = _page(comp._repr_mimebundle_())
-    assert [p["id"] for p in data["panes"]] == ["source-0", "target-0", "source-1", "target-1"]
-    assert {"score", "regions"} <= {s["label"] for s in data["states"]}
-    assert all(set(s["colors"]) == {"source-0", "target-0", "source-1", "target-1"} for s in data["states"])
+    assert [s["id"] for s in data["shapes"]] == ["source-0", "target-0", "source-1", "target-1"]
+    assert {"score", "regions"} <= {p["title"] for p in data["pictures"]}
+    ids = [s["id"] for s in data["shapes"]]
+    assert all([ids.index(pane["shape"]) for pane in p["panes"]] == [0, 1, 2, 3] for p in data["pictures"])
     coll = mw.CollectionInspector([d.source, d.target], d.target, [d.map, np.arange(d.target.n_vertices)], k=10)
     coll.function = 2
     _, data = _page(coll._repr_mimebundle_())
-    start = data["states"][data["start"]]
-    assert start["selected"] == 1 and "target" in start["colors"] and len(start["colors"]) == 2
+    start = data["pictures"][data["start"]]
+    assert start["title"].startswith("joint function w2: ") and len(start["panes"]) == 2
+    assert start["panes"][1]["shape"] == "target"
 
 
 def test_what_inline_pages_weigh(host, demo):

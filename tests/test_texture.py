@@ -11,7 +11,7 @@ import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.shape import Shape
 from mapwidget.viz.camera import pair_views
-from mapwidget.viz.display import indicator_paint, texture_paint
+from mapwidget.viz.paints import indicator_paint, texture_paint
 
 
 def test_texture_carries_the_target_checks_through_the_map():
@@ -74,8 +74,8 @@ def test_inspector_texture_view_paints_faces_and_goes_back():
     ins.view = "texture"
     scene = ins.scene.source_view
     assert scene.faceted.visible and not scene.mesh.visible
-    paint = ins.paint()
-    expected = np.rint(np.clip(np.repeat(paint.source_face_rgb, 3, axis=0), 0, 1) * 255)
+    pane = ins.picture().pane("source")
+    expected = np.rint(np.clip(np.repeat(pane.face_rgb, 3, axis=0), 0, 1) * 255)
     np.testing.assert_array_equal(scene.face_colors.array, expected)
     ins.pattern_size = 0.1
     assert not np.array_equal(scene.face_colors.array, expected)  # a new pattern was sent
@@ -86,8 +86,8 @@ def test_inspector_texture_view_paints_faces_and_goes_back():
     assert scene.mesh.visible and not scene.faceted.visible
     # the page carries the texture state with one colour per face
     data = json.loads(re.search(r'id="data">(.*?)</script>', ins.page(2)).group(1))
-    texture = next(s for s in data["states"] if s["label"] == "texture")
-    assert len(base64.b64decode(texture["face_colors"]["source"])) == 3 * d.source.faces.shape[0]
+    texture = next(p for p in data["pictures"] if p["title"] == "texture")
+    assert len(base64.b64decode(texture["panes"][0]["face_colors"])) == 3 * d.source.faces.shape[0]
 
 
 def test_check_size_slider_is_bound_to_pattern_size():
@@ -115,23 +115,24 @@ def test_compare_inspector_texture_view_carries_the_checks_by_each_map():
     comp = mw.CompareInspector(d.source, d.target, {"demo": d.map, "scrambled": swapped}, k=6)
     assert "texture" in comp.VIEWS
     comp.view = "texture"
-    paints = comp.paints()
+    picture = comp.picture()
+    faces = {p.id: p.face_rgb for p in picture.panes}
     # one pattern on the target, carried to the source by each map: same target, other sources
-    np.testing.assert_array_equal(paints[0].target_face_rgb, paints[1].target_face_rgb)
-    assert not np.array_equal(paints[0].source_face_rgb, paints[1].source_face_rgb)
-    for p, sv, tv in zip(paints, comp.source_views, comp.target_views):
+    np.testing.assert_array_equal(faces["target-0"], faces["target-1"])
+    assert not np.array_equal(faces["source-0"], faces["source-1"])
+    for i, (sv, tv) in enumerate(zip(comp.source_views, comp.target_views)):
         assert _faces_shown(sv) and _faces_shown(tv)
-        expected = np.rint(np.clip(np.repeat(p.source_face_rgb, 3, axis=0), 0, 1) * 255)
+        expected = np.rint(np.clip(np.repeat(faces[f"source-{i}"], 3, axis=0), 0, 1) * 255)
         np.testing.assert_array_equal(sv.face_colors.array, expected)
     assert comp.current_values() == [None, None]
     comp.pattern_slider.value = 0.5
     assert comp.pattern_size == pytest.approx(0.5)
-    assert not np.array_equal(comp.paints()[0].source_face_rgb, paints[0].source_face_rgb)
+    assert not np.array_equal(comp.picture().pane("source-0").face_rgb, faces["source-0"])
     assert comp.snapshot_png()[:4] == b"\x89PNG"
     data = json.loads(re.search(r'id="data">(.*?)</script>', comp.page(2)).group(1))
-    state = next(s for s in data["states"] if s["label"] == "texture")
-    assert data["start"] == data["states"].index(state)  # the page opens on the view shown
-    assert len(base64.b64decode(state["face_colors"]["source-1"])) == 3 * d.source.faces.shape[0]
+    shown = next(p for p in data["pictures"] if p["title"] == "texture")
+    assert data["start"] == data["pictures"].index(shown)  # the page opens on the view shown
+    assert len(base64.b64decode(shown["panes"][2]["face_colors"])) == 3 * d.source.faces.shape[0]  # source-1
     comp.view = "score"
     assert all(not _faces_shown(sv) for sv in comp.source_views)
 
@@ -148,16 +149,16 @@ def test_collection_inspector_texture_view_follows_the_map_shown():
         coll.view = "regions"
     coll.view = "texture"
     coll.map_index = 1  # the identity: the source shows the target's own checks
-    p = coll.paint()
-    np.testing.assert_array_equal(p.source_face_rgb, p.target_face_rgb)
+    p = coll.picture()
+    np.testing.assert_array_equal(p.pane("source").face_rgb, p.pane("target").face_rgb)
     assert _faces_shown(coll.source_view(1)) and _faces_shown(coll.target_view)
     coll.map_index = 0
-    q = coll.paint()
-    assert q.source_face_rgb.shape == (d.source.faces.shape[0], 3)
+    q = coll.picture()
+    assert q.pane("source").face_rgb.shape == (d.source.faces.shape[0], 3)
     assert _faces_shown(coll.source_view(0))
     assert coll.snapshot_png()[:4] == b"\x89PNG"
     data = json.loads(re.search(r'id="data">(.*?)</script>', coll.page(2)).group(1))
-    labels = [s["label"] for s in data["states"]]
-    assert data["states"][data["start"]]["label"] == "texture: map 0" and "texture: map 0" in labels
+    labels = [p["title"] for p in data["pictures"]]
+    assert data["pictures"][data["start"]]["title"] == "texture: map 0" and "texture: map 0" in labels
     coll.view = "joint"
     assert not _faces_shown(coll.source_view(0)) and not _faces_shown(coll.target_view)

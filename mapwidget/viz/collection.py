@@ -2,23 +2,20 @@
 
 from __future__ import annotations
 
-import html
-
 import ipywidgets as w
-import numpy as np
 from traitlets import Int, TraitError, Unicode, validate
 
 from ..analysis import CollectionAnalysis
 from ..correspondence import analyze_collection
 from .camera import PairViews
 from .colors import DEFAULT_CMAP
-from .display import VIEWS, Paint, Subject, frames_of, joint_paint, offered_views, texture_paint
-from .html import Pane, document, paint_state
+from .display import VIEWS, Selection, Subject, offered_views
 from .model import ColourState, TextureState, UpState, one_of, up_from_trait, up_trait_value
-from .plot import agg_figure, canvas_png
-from .scene import ShapeView
-from .static import plot_shapes, texture_rows
-from .widget import CMAPS, ColorBar, Inspector, note_html, pattern_slider, plot_layout, up_menu
+from .paints import frames_of
+from .picture import Picture
+from .plot import ChartImage
+from .scene import PictureScene
+from .widget import CMAPS, ColorBar, Inspector, notes_html, pattern_slider, plot_layout, readout_html, up_menu
 
 __all__ = ["CollectionModel", "CollectionInspector"]
 
@@ -106,18 +103,34 @@ class CollectionModel(ColourState, TextureState, UpState):
         j = self.function - 1
         return self.collection.most_distorting(j) if self.map_index is None else self.map_index
 
-    def paint(self) -> Paint:
-        """Joint function ``w_j`` on the target, ``w_j ∘ T_i`` on the source shown; or, in the
-        texture view, the target's checks carried to that source (:mod:`mapwidget.viz.display`)."""
-        c, i = self.collection, self.selected_map
-        subject = Subject(c.sources[i], c.target, c.maps[i], self.frames(i), collection=c, map_index=i)
-        return VIEWS[self.view].paint(
-            subject,
-            position=self.function - 1,
-            cmap=self.cmap,
-            color_range=self.color_range,
-            pattern_size=self.pattern_size,
+    def picture(self, view: str | None = None, function: int | None = None, map_index: int | None = None) -> Picture:
+        """Joint function ``w_j`` on the target and ``w_j ∘ T_i`` on the source shown, or (the
+        texture view) the target's checks carried to it; ``view``, ``function`` (1-based) and
+        ``map_index`` default to the traits' (a ``map_index`` of None: the most distorting map)."""
+        view = self.view if view is None else one_of("view", view, self.VIEWS)
+        c = self.collection
+        j = self.function - 1 if function is None else int(function) - 1
+        chosen = self.map_index if function is None and map_index is None else map_index
+        i = c.most_distorting(j) if chosen is None else int(chosen)
+        subject = Subject(
+            c.sources[i], c.target, c.maps[i], self.frames(i), collection=c, map_index=i, roles=(f"map {i}", "target")
         )
+        selection = Selection(position=j, cmap=self.cmap, color_range=self.color_range, pattern_size=self.pattern_size)
+        return VIEWS[view].picture(subject, selection)
+
+    def menu(self, n_functions: int = 10) -> list[dict]:
+        """The pictures an offline page offers (:meth:`picture` arguments): the first ``n_functions``
+        functions, each on the map shown with it, and the other views of each map shown."""
+        c = self.collection
+        functions = list(dict.fromkeys([*range(1, min(int(n_functions), c.k) + 1), self.function]))
+        shown = [self.map_index if self.map_index is not None else c.most_distorting(f - 1) for f in functions]
+        entries: list[dict] = []
+        for name in self.VIEWS:
+            if VIEWS[name].by_position:
+                entries += [{"view": name, "function": f, "map_index": self.map_index} for f in functions]
+            else:
+                entries += [{"view": name, "map_index": i} for i in sorted(set(shown))]
+        return entries
 
 
 class CollectionInspector(CollectionModel, Inspector, w.VBox):
@@ -170,9 +183,8 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
     ):
         CollectionModel.__init__(self, sources, target, maps, k, cmap, up=up, **analysis_kwargs)
         c = self.collection
-        self._size = (width, height)
-        self.target_view = ShapeView(c.target, width, height, up=self.frames(0)[1])
-        self._source_views: dict = {}
+        self.scene = PictureScene(width, height)
+        self.target_view = self.scene.view(self.picture().pane("target"))
         self.function_slider = w.IntSlider(value=1, min=1, max=c.k, description="function", continuous_update=False)
         names = [(f"{i}: {s.name or 'source'}", i) for i, s in enumerate(c.sources)]
         self.map_menu = w.Dropdown(options=[("most distorting", -1)] + names, value=-1, description="source")
@@ -182,6 +194,7 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         self.up_menu = up_menu(self.up)
         self.note = w.HTML()
         self.source_box = w.Box()
+        self.chart = ChartImage()
         self.bars = w.Image(format="png", layout=plot_layout())
         self.colorbar = ColorBar(width)
         self.readout = w.HTML()
@@ -228,95 +241,23 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         )
 
     def source_view(self, i):
-        if i not in self._source_views:
-            self._source_views[i] = ShapeView(self.collection.sources[i], *self._size, up=self.frames(i)[0])
-        return self._source_views[i]
+        """The view of source ``i`` (made on first use)."""
+        return self.scene.view(self.picture(map_index=i, function=self.function).pane("source"))
 
-    def page(self, n_functions: int = 10) -> str:
-        """One self-contained, offline HTML page: the first ``n_functions`` joint functions, each on
-        the target and on the source of the map shown with it (``map_index``, or the most distorting)."""
+    def page_title(self) -> str:
+        """The title of the inspector's offline page."""
         c = self.collection
-        js = list(dict.fromkeys([*range(min(int(n_functions), c.k)), self.function - 1]))
-        shown = {j: (self.map_index if self.map_index is not None else c.most_distorting(j)) for j in js}
-        sources = sorted(set(shown.values()))
-        panes = [Pane(f"source-{i}", f"map {i}", c.sources[i], self.frames(i)[0]) for i in sources]
-        panes.append(Pane("target", "target", c.target, self.frames(sources[0])[1]))
-        states = []
-        for j in js:
-            p = joint_paint(c, j, shown[j], cmap=self.cmap, color_range=self.color_range)
-            label = f"joint function w{j + 1}: s = {c.singular_values[j]:.3f}, shown on map {shown[j]}"
-            states.append(
-                paint_state(p, {"source": f"source-{shown[j]}", "target": "target"}, label, "joint functions", j)
-            )
-        start = js.index(self.function - 1)
-        for i in sources:
-            if self.view == "texture" and i == shown[self.function - 1]:
-                start = len(states)
-            p = texture_paint(c.sources[i], c.target, c.maps[i], self.frames(i)[1], pattern_size=self.pattern_size)
-            states.append(paint_state(p, {"source": f"source-{i}", "target": "target"}, f"texture: map {i}", "texture"))
-        return document(
-            f"{c.n_maps} maps -> {c.target.name or 'target'}",
-            panes,
-            states,
-            start=start,
-            singular_values=c.singular_values,
-            k=c.k,
-        )
-
-    def _snapshot_figure(self):
-        c = self.collection
-        p = self.paint()
-        i = self.selected_map
-        if p.faceted:
-            return texture_rows([(f"map {i}", c.sources[i], c.target, p, self.frames(i))], p.bar_label)
-        assert p.source is not None and p.target is not None and p.cmap is not None  # a joint function's values
-        return plot_shapes(
-            [(c.sources[i], p.source, p.source_label), (c.target, p.target, p.target_label)],
-            shared=True,
-            cmap=p.cmap,
-            color_range=p.range,
-            colorbar_label=p.bar_label.replace(" (fixed range)", ""),
-            up=list(self.frames(i)),
-        )
+        return f"{c.n_maps} maps -> {c.target.name or 'target'}"
 
     def _draw(self, names):
-        c = self.collection
-        p = self.paint()
-        i, j = self.selected_map, self.function - 1
-        view = self.source_view(i)
-        if "up" in names:
-            self.target_view.set_frame(self.frames(0)[1])
-            for shown, source_view in self._source_views.items():
-                source_view.set_frame(self.frames(shown)[0])
-        self.note.value = note_html(self.frames(i))
-        view.paint(p, "source")
-        self.target_view.paint(p, "target")
-        if p.faceted:
-            self.colorbar.hide(html.escape(p.bar_label))
-        else:
-            label = html.escape(p.bar_label).replace(f"w{j + 1}", f"w<sub>{j + 1}</sub>")
-            assert p.cmap is not None and p.range is not None  # a joint function's values
-            self.colorbar.show(p.cmap, *p.range, label)
-        self.source_box.children = (view.renderer,)
-        if names & {"function", "map_index"}:
-            self.bars.value = _bar_png(c.block_norms[:, j], i, j)
-        self.readout.value = (
-            f"joint function w<sub>{j + 1}</sub>: s = {c.singular_values[j]:.3f}<br>"
-            f"shown: map {i} ({html.escape(c.sources[i].name or '')}), ‖C<sub>i</sub> V<sub>j</sub>‖ = {c.block_norms[i, j]:.3f}"
-        )
-
-
-def _bar_png(norms, selected, j, width=360, height=260):
-    fig, canvas = agg_figure(width, height)
-    ax = fig.add_subplot(1, 1, 1)
-    colors = ["tab:orange" if n == selected else "0.6" for n in range(len(norms))]
-    ax.bar(np.arange(len(norms)), norms, color=colors)
-    ax.axhline(1.0, color="0.3", ls="--", lw=1)
-    ax.set_xticks(np.arange(len(norms)))
-    ax.set_xticklabels([str(n) for n in range(len(norms))], fontsize=7)
-    ax.set_xlabel("map i")
-    ax.set_ylabel(f"‖C_i V_{j + 1}‖")
-    ax.set_title("how much each map distorts this function", fontsize=9)
-    fig.tight_layout()
-    canvas.draw()
-    return canvas_png(canvas)
+        picture = self.picture()
+        source, target = self.scene.show(picture)
+        self.target_view = target
+        self.source_box.children = (source.renderer,)
+        self.note.value = notes_html(picture.notes)
+        self.colorbar.show_bar(picture.bar)
+        self.readout.value = readout_html(picture.legend, picture.readout)
+        if picture.chart is not None:
+            png = self.chart.render(picture.chart)
+            if png is not getattr(self, "_chart_png", None):  # the same bytes: the chart did not change
+                self.bars.value = self._chart_png = png

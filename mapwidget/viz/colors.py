@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .deps import require
+from .theme import THEME
 
 __all__ = [
     "shared_range",
@@ -16,6 +17,7 @@ __all__ = [
     "SCORE_CMAP",
     "REGION_PALETTE",
     "POINT_PALETTE",
+    "hex_colour",
 ]
 
 DEFAULT_CMAP = "RdBu_r"
@@ -53,7 +55,13 @@ POINT_PALETTE = np.array(
     ],
     dtype=np.float32,
 )
-NO_REGION = np.array([0.85, 0.85, 0.85], dtype=np.float32)
+#: Vertices outside every region: the theme's neutral grey.
+NO_REGION = np.full(3, THEME.neutral, dtype=np.float32)
+
+
+def hex_colour(rgb) -> str:
+    """A colour (3 floats in [0, 1]) as CSS and matplotlib take it: ``"#rrggbb"``."""
+    return "#" + "".join(f"{int(round(255 * float(c))):02x}" for c in rgb)
 
 
 def shared_range(*arrays, symmetric=None):

@@ -1,405 +1,71 @@
-"""What each view paints on which shape: the one place for display rules.
+"""What each view shows: the one registry of views, each composing its :class:`~mapwidget.viz.picture.Picture`.
 
-Every picture of a map (the static figures, the three inspectors, the offline
-HTML page, the PLY and polyscope exports) asks this module what to paint, so
-that they all show the same values for one analysis and one view:
+A view is one entry of :data:`VIEWS`: its name (the inspectors' ``view``
+trait), what it needs (an analysis, a diagnosis, a point map, a ground truth,
+a collection) and the one function that composes its picture of a
+:class:`Subject` (a map, its analysis and frames) in a :class:`Selection`
+(the inspector's state): the paint (:mod:`mapwidget.viz.paints`), the titles,
+the colour bar, the readout and the chart all come from there. Every
+inspector, page and figure asks this registry, and nothing else branches on a
+view's name.
 
-=============== ======================================== ==========================================
-view            source M                                 target N
-=============== ======================================== ==========================================
-indicator i,    ``w_i ∘ T``, the exact pull-back         ``w_i = Φ_N V_i``
-s_i >= 1
-indicator i,    ``Φ_M U_i``, the smooth counterpart:      ``w_i``
-s_i < 1         ``w_i ∘ T`` is near 0 wherever nothing
-                maps, so the source would look empty
-global          XYZ of ``T(x)`` as RGB                    XYZ as RGB (paper Fig. 2b)
-regions         the diagnosis regions, one colour each    their images, in the same colours
-score           the diagnosis score                      the mean score of the vertices mapped there
-error           the true geodesic error (√area)          grey
-texture         the checks of N carried through T, one   checks on N's coordinates (its view frame),
-                colour per face                          one colour per face, tinted by position
-=============== ======================================== ==========================================
-
-Both indicator functions are unit-norm, so one colour range serves both
-shapes: :func:`mapwidget.viz.colors.shared_range` over both (symmetric about 0
-for signed values) unless a ``color_range`` is fixed. Without a point map (an
-:func:`mapwidget.analyze_fmap` result) the source shows the projection
-``Φ_M C V_i`` at the stretch end.
+Adding a view is one entry here and its picture function; the inspectors
+offer it where its ``needs`` are at hand (:func:`offered_views`), and every
+renderer draws its picture.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..analysis import CollectionAnalysis, MapAnalysis, checked_positions
-from ..config import up_setting
-from ..correspondence import Correspondence
-from ..diagnosis import REGION_LEVEL, MapDiagnosis
+from ..analysis import CollectionAnalysis, MapAnalysis
+from ..diagnosis import MapDiagnosis
 from ..shape import Shape
-from .camera import PairViews, pair_views, unit_frame
-from .colors import (
-    DEFAULT_CMAP,
-    REGION_PALETTE,
-    SCORE_CMAP,
-    checked_range,
-    region_rgb,
-    shared_range,
-    to_rgb,
-    xyz_colors,
+from .camera import PairViews
+from .colors import DEFAULT_CMAP, REGION_PALETTE, shared_range
+from .paints import (
+    PATTERN_SIZE,
+    error_paint,
+    global_paint,
+    indicator_paint,
+    indicator_position,
+    joint_paint,
+    regions_paint,
+    score_paint,
+    score_range,
+    texture_paint,
 )
+from .picture import Bar, Chart, Column, Paint, Pane, Picture, mark_colours
+from .theme import THEME
 
 __all__ = [
-    "Paint",
-    "indicator_paint",
-    "indicator_position",
-    "joint_paint",
-    "global_paint",
-    "regions_paint",
-    "score_paint",
-    "error_paint",
-    "score_range",
-    "needs_shapes",
-    "frames_of",
+    "Subject",
+    "Selection",
     "View",
     "VIEWS",
-    "Subject",
     "offered_views",
-    "texture_paint",
-    "checked_pattern_size",
-    "PATTERN_SIZE",
-    "PATTERN_RANGE",
+    "side_by_side",
+    "sv_title",
+    "menu_positions",
+    "DEFAULT_FUNCTIONS",
 ]
 
-#: Grey of a shape that a view leaves uncoloured (the target in the error view).
-GREY = 0.85
 
-
-@dataclass(frozen=True)
-class Paint:
-    """What one view paints: per-vertex values under a colour map, or RGB directly.
-
-    Attributes
-    ----------
-    source, target : (n,) ndarray or None
-        Values on M and on N (None where the view paints RGB).
-    source_rgb, target_rgb : (n, 3) float32 ndarray or None
-        Colours on M and on N for categorical views (regions, global).
-    cmap : str or None
-    range : (float, float) or None
-        The one colour range of both shapes.
-    source_label, target_label : str
-        What each shape shows (plain text, names not escaped).
-    bar_label : str
-        What the colour bar says.
-    """
-
-    source: np.ndarray | None
-    target: np.ndarray | None
-    source_rgb: np.ndarray | None = None
-    target_rgb: np.ndarray | None = None
-    cmap: str | None = None
-    range: tuple[float, float] | None = None
-    source_label: str = ""
-    target_label: str = ""
-    bar_label: str = ""
-    source_face_rgb: np.ndarray | None = None
-    target_face_rgb: np.ndarray | None = None
-
-    def colors(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(source_rgb, target_rgb)``, (n, 3) float32 in [0, 1]."""
-        return self._vertex_rgb("source"), self._vertex_rgb("target")
-
-    @property
-    def faceted(self) -> bool:
-        """True when the paint is per face (a pattern whose edges must stay sharp):
-        views that can draw one colour per face use :attr:`source_face_rgb` and
-        :attr:`target_face_rgb`; the others fall back to :meth:`colors`."""
-        return self.source_face_rgb is not None and self.target_face_rgb is not None
-
-    def side_colors(self, side: str) -> tuple[np.ndarray, bool]:
-        """``(rgb, per_face)`` of one side, ``"source"`` or ``"target"``.
-
-        ``rgb`` is (n_faces, 3) when the paint is :attr:`faceted` (``per_face``
-        True), otherwise (n_vertices, 3), float in [0, 1].
-        """
-        if side not in ("source", "target"):
-            raise ValueError(f"side must be 'source' or 'target', got {side!r}")
-        faces = self.source_face_rgb if side == "source" else self.target_face_rgb
-        if faces is not None and self.faceted:  # faces is not None: for the type checker
-            return faces, True
-        return self._vertex_rgb(side), False
-
-    def _vertex_rgb(self, side):
-        values, rgb = (self.source, self.source_rgb) if side == "source" else (self.target, self.target_rgb)
-        if rgb is not None:
-            return rgb
-        assert values is not None and self.range is not None
-        return to_rgb(values, *self.range, self.cmap or DEFAULT_CMAP)
-
-
-def needs_shapes(analysis: MapAnalysis, what: str) -> tuple[Shape, Shape]:
-    """The analysis' ``(source, target)``, or one line when ``what`` needs shapes that a matrix-only analysis lacks."""
-    if analysis.source is None or analysis.target is None:
-        raise ValueError(
-            f"{what} draws functions on the shapes, but this analysis has none (a functional map given as a "
-            "matrix): pass source= and target= to analyze_fmap, or plot_singular_values(ax, analysis.singular_values)"
-        )
-    return analysis.source, analysis.target
-
-
-def indicator_position(analysis: MapAnalysis, index: int) -> int:
-    """``index`` (0 = strongest stretch, -1 = strongest shrink) as a position in 0..k-1, or a ValueError.
-
-    The words of :func:`mapwidget.analysis.checked_positions`, as everywhere an indicator is chosen.
-    """
-    if isinstance(index, (bool, np.bool_)):
-        raise ValueError(
-            f"an indicator position is an integer (0 = strongest stretch, -1 = strongest shrink), got {index!r}"
-        )
-    return int(checked_positions(index, analysis.k)[0])
-
-
-def indicator_paint(
-    analysis: MapAnalysis,
-    index: int,
-    *,
-    cmap: str = DEFAULT_CMAP,
-    color_range: tuple[float, float] | None = None,
-) -> Paint:
-    """Indicator ``index`` of ``analysis`` on both shapes (the table in :mod:`mapwidget.viz.display`).
-
-    Parameters
-    ----------
-    analysis : MapAnalysis
-    index : int
-        0 is the strongest stretch, -1 the strongest shrink.
-    cmap : str
-    color_range : (float, float), optional
-        A fixed range; default the shared range of both shapes.
-    """
-    j = indicator_position(analysis, index)
-    shown = analysis.indicators(j)
-    s = float(analysis.singular_values[j])
-    label = f"w{j + 1}"
-    if s >= 1:
-        source, source_label = shown.source_functions[:, 0], f"{label}∘T"
-        if analysis.map is None:
-            source_label = f"Φ_M C V{j + 1} (projection of {label}∘T)"
-    else:
-        source = analysis.source_basis.eigenvectors @ analysis.U[:, j]
-        source_label = f"Φ_M U{j + 1} (smooth counterpart of {label}∘T)"
-    target = shown.target_functions[:, 0]
-    lo, hi = shared_range(source, target) if color_range is None else checked_range(color_range)
-    energy = ", Dirichlet energy ratio" if analysis.operator == "conformal" else ""
-    return Paint(
-        source,
-        target,
-        cmap=cmap,
-        range=(lo, hi),
-        source_label=source_label,
-        target_label=label,
-        bar_label=f"{label} on N and {source_label} on M, one scale (s{j + 1} = {s:.3f}, k = {analysis.k}{energy}"
-        + ("" if color_range is None else ", fixed range")
-        + ")",
-    )
-
-
-def joint_paint(
-    collection: CollectionAnalysis,
-    function: int,
-    map_index: int,
-    *,
-    cmap: str = DEFAULT_CMAP,
-    color_range: tuple[float, float] | None = None,
-) -> Paint:
-    """Joint function ``w_j`` of a collection on the target and ``w_j ∘ T_i`` on map i's source (paper §5.1)."""
-    j, i = int(function), int(map_index)
-    target = collection.target_functions[:, j]
-    source = target[collection.maps[i]]
-    lo, hi = shared_range(source, target) if color_range is None else checked_range(color_range)
-    return Paint(
-        source,
-        target,
-        cmap=cmap,
-        range=(lo, hi),
-        source_label=f"map {i}: w{j + 1}∘T",
-        target_label=f"target: joint function w{j + 1} (s = {collection.singular_values[j]:.3f})",
-        bar_label=f"w{j + 1} on the target and w{j + 1}∘T on map {i}'s source, one scale"
-        + ("" if color_range is None else " (fixed range)"),
-    )
-
-
-def global_paint(analysis: MapAnalysis) -> Paint:
-    """The classic colour transfer (paper Fig. 2b): target XYZ as RGB, pulled back to the source."""
-    if analysis.map is None or analysis.target is None:
-        raise ValueError("the global view needs the point map and the target shape (an analysis from analyze_map)")
-    source_rgb, target_rgb = xyz_colors(analysis.target.vertices, analysis.map)
-    return Paint(
-        None,
-        None,
-        source_rgb,
-        target_rgb,
-        source_label="XYZ of T(x)",
-        target_label="XYZ",
-        bar_label="global view: target XYZ as RGB, pulled back to the source",
-    )
-
-
-def regions_paint(diagnosis: MapDiagnosis, n_regions: int = len(REGION_PALETTE)) -> Paint:
-    """The diagnosis regions on M in distinct colours and their images on N in the same colours.
-
-    At most the palette's 9 regions are coloured; the rest are grey.
-    """
-    shown = min(len(diagnosis.regions), int(n_regions), len(REGION_PALETTE))
-    return Paint(
-        None,
-        None,
-        region_rgb(diagnosis.region_labels, shown),
-        region_rgb(diagnosis.target_labels(shown), shown),
-        source_label=f"{len(diagnosis.regions)} problem region(s)",
-        target_label="where they go (same colours)",
-        bar_label="regions in distinct colours; their images on N in the same colours",
-    )
-
-
-def score_range(score: np.ndarray) -> tuple[float, float]:
-    """Colour range of a diagnosis score: 0 to at least twice the region level."""
-    return 0.0, max(2.0 * REGION_LEVEL, float(np.percentile(score, 99)))
-
-
-def score_paint(diagnosis: MapDiagnosis, color_range: tuple[float, float] | None = None) -> Paint:
-    """The diagnosis score on M; on N the mean score of the source vertices mapped to each vertex."""
-    lo, hi = score_range(diagnosis.score) if color_range is None else checked_range(color_range)
-    return Paint(
-        diagnosis.score,
-        diagnosis.pushed_score(),
-        cmap=SCORE_CMAP,
-        range=(lo, hi),
-        source_label="score (high = likely wrong)",
-        target_label="mean score of the vertices mapped there",
-        bar_label="diagnosis score (high = likely wrong); N: mean over the vertices mapped there",
-    )
-
-
-def error_paint(errors: np.ndarray, n_target: int, known: int) -> Paint:
-    """The true geodesic error on M (each vertex showing its nearest known vertex's), N grey."""
-    hi = max(0.1, float(np.percentile(errors, 95)))
-    return Paint(
-        np.asarray(errors, dtype=np.float64),
-        None,
-        None,
-        np.full((n_target, 3), GREY, dtype=np.float32),
-        cmap=SCORE_CMAP,
-        range=(0.0, hi),
-        source_label="true geodesic error / √area",
-        target_label="",
-        bar_label=f"true geodesic error / √area ({known} known vertices; others show the nearest one's)",
-    )
-
-
-def frames_of(of: MapAnalysis | Correspondence, *, up=None, anchor: str = "source") -> PairViews:
-    """The view frames every picture of a pair uses (:func:`mapwidget.viz.camera.pair_views`).
-
-    ``of`` is a correspondence or an analysis; the frames of a correspondence
-    are made once per up setting (default the configured one) and anchor, and
-    kept in its :attr:`~mapwidget.Correspondence.cache`. Without a point map
-    (an :func:`mapwidget.analyze_fmap` result) each shape stands on its own up.
-    """
-    pair = of if isinstance(of, Correspondence) else of.correspondence
-    if pair is None:
-        source, target = needs_shapes(of, "a picture")  # type: ignore[arg-type]
-        return pair_views(source, target, of.map, up=up, anchor=anchor)
-    setting = up_setting(up)
-    key = ("frames", anchor, setting if isinstance(setting, str) else tuple(np.asarray(setting).ravel().tolist()))
-    if key not in pair.cache:
-        pair.cache[key] = pair_views(
-            pair.source, pair.target, pair.map, up=setting, anchor=anchor, orientation=pair.orientation
-        )
-    return pair.cache[key]
-
-
-#: Edge of a texture check, as a fraction of the target's bounding radius (about
-#: ten checks across a shape: they read on the demo and on 5k-vertex TOSCA meshes).
-PATTERN_SIZE = 0.2
-#: The range of check sizes the inspectors' sliders offer (any positive size can be set in code).
-PATTERN_RANGE = (0.02, 2.0)
-
-
-def checked_pattern_size(size) -> float:
-    """``size`` as a positive float, or one line saying what it must be."""
-    try:
-        value = float(size)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"pattern_size must be a positive number (a fraction of the shape's radius), got {size!r}"
-        ) from None
-    if not np.isfinite(value) or value <= 0:
-        raise ValueError(f"pattern_size must be a positive number (a fraction of the shape's radius), got {size!r}")
-    return value
-
-
-def _pattern(points, size):
-    """Checks of edge ``size`` on points in a unit frame, tinted by position (XYZ as RGB):
-    stretch, tears and mirror images show in the checks, which part is which in the hue."""
-    cells = np.floor(points / size).astype(np.int64).sum(axis=1) % 2
-    tint = 0.25 + 0.75 * (points - points.min(0)) / np.maximum(np.ptp(points, axis=0), 1e-12)
-    return (tint * np.where(cells == 1, 1.0, 0.45)[:, None]).astype(np.float32)
-
-
-def texture_paint(source: Shape, target: Shape, t, target_frame, *, pattern_size: float = PATTERN_SIZE) -> Paint:
-    """A checkerboard on the target carried to the source through the map (the texture-transfer view).
-
-    The checks lie on the target's own coordinates in its view frame
-    (``target_frame``, from :func:`pair_frames`), so they are upright on
-    screen. Each target face takes the check of its centroid; each source face
-    the check of the mean of its corners' images ``T(x)``: one colour per face
-    keeps the checks sharp where per-vertex colours would blur them.
-
-    Parameters
-    ----------
-    source, target : Shape
-    t : (n_source,) int array
-        The map source -> target.
-    target_frame : (3, 3) array or str
-        The target's view frame (or up axis).
-    pattern_size : float
-        Edge of a check as a fraction of the target's bounding radius
-        (:data:`PATTERN_SIZE`).
-    """
-    size = checked_pattern_size(pattern_size)
-    p = unit_frame(target.vertices, target_frame).astype(np.float64)
-    t = np.asarray(t)
-    target_faces = _pattern(p[target.faces].mean(axis=1), size)
-    source_faces = _pattern(p[t[source.faces]].mean(axis=1), size)
-    return Paint(
-        None,
-        None,
-        _pattern(p[t], size),
-        _pattern(p, size),
-        source_label="the checks carried through T",
-        target_label="checks on N",
-        bar_label=f"texture transfer: checks of {size:g} × the target's radius on N, pulled back to M",
-        source_face_rgb=source_faces,
-        target_face_rgb=target_faces,
-    )
-
-
-# -- the views: one registry that every inspector, page and figure reads ---------------------
 @dataclass(frozen=True)
 class Subject:
-    """What a view paints from: one map, its analysis at the shown scale, its frames and the rest on demand.
+    """What a view pictures: one map, its analysis at the shown scale, its frames and the rest on demand.
 
     Attributes
     ----------
-    analysis : MapAnalysis or None
-        None for a collection's map (its joint functions come from ``collection``).
     source, target : Shape
     map : (n_source,) int ndarray or None
     frames : PairViews
         The view frames of source and target.
+    analysis : MapAnalysis or None
+        None for a collection's map (its joint functions come from ``collection``).
     diagnosis : callable or None
         Returns the map's :class:`~mapwidget.diagnosis.MapDiagnosis` (made on first use by its owner).
     truth : (errors, known) or None
@@ -407,6 +73,13 @@ class Subject:
     collection : CollectionAnalysis or None
     map_index : int
         Which of the collection's maps this is.
+    roles : (str, str)
+        What the two shapes are called in the picture.
+    pattern_frame : (3, 3) ndarray or None
+        The target frame the texture's checks lie in (default ``frames[1]``): maps
+        compared side by side carry one pattern.
+    pickable : bool
+        A double click on the source picks a vertex (the MapInspector's).
     """
 
     source: Shape
@@ -418,80 +91,412 @@ class Subject:
     truth: tuple[np.ndarray, int] | None = None
     collection: CollectionAnalysis | None = None
     map_index: int = 0
+    roles: tuple[str, str] = ("source M", "target N")
+    pattern_frame: np.ndarray | None = None
+    pickable: bool = False
+
+
+@dataclass(frozen=True)
+class Selection:
+    """The state a picture shows: which function, its colours, and what is marked.
+
+    Attributes
+    ----------
+    position : int
+        0-based indicator (or joint function) position.
+    cmap : str
+    color_range : (float, float) or None
+        A fixed range of the value views that take one (:attr:`View.fixed_range`).
+    global_view : bool
+        The indicators view shows the XYZ colour transfer instead.
+    pattern_size : float
+        Edge of a texture check (:data:`mapwidget.viz.paints.PATTERN_SIZE`).
+    picked : int or None
+        The picked source vertex.
+    landmarks : tuple of int
+        Marked source vertices.
+    lines : bool
+        Static figures join the marks to their images.
+    """
+
+    position: int = 0
+    cmap: str = DEFAULT_CMAP
+    color_range: tuple[float, float] | None = None
+    global_view: bool = False
+    pattern_size: float = PATTERN_SIZE
+    picked: int | None = None
+    landmarks: tuple[int, ...] = ()
+    lines: bool = False
 
 
 @dataclass(frozen=True)
 class View:
-    """One view: its name (the ``view`` trait's value), its label, what it needs and how it paints.
+    """One view: its name (the ``view`` trait's value), its label, what it needs and how it is pictured.
 
-    ``paint(subject, **options)`` gives the :class:`Paint` of both shapes;
-    ``options`` are the inspector's state: ``position`` (0-based indicator or
-    joint function), ``cmap``, ``color_range``, ``global_view``, ``pattern_size``.
+    ``picture(subject, selection)`` composes the :class:`~mapwidget.viz.picture.Picture`.
     A view is offered where its ``needs`` (of ``"analysis"``, ``"diagnosis"``,
-    ``"map"``, ``"truth"``, ``"collection"``) are all at hand.
+    ``"map"``, ``"truth"``, ``"collection"``) are all at hand. ``measures`` names
+    what its colour scale measures, and ``joint_range`` gives the one range of
+    several maps' pictures shown side by side (None: categorical colours, or one
+    pattern, need none). ``by_position``: the picture shows one function of many
+    (``Selection.position``), so a page offers several; ``variants``: other
+    selections a page offers, each with what it needs (the indicators' global view).
     """
 
     name: str
     label: str
     needs: frozenset[str]
-    paint: Callable[..., Paint] = field(repr=False)
+    picture: Callable[[Subject, Selection], Picture] = field(repr=False)
+    measures: str = ""
+    joint_range: Callable[[Sequence[Picture], Selection], tuple[float, float]] | None = field(default=None, repr=False)
+    by_position: bool = False
+    variants: tuple[tuple[frozenset[str], dict], ...] = ()
 
 
-def _indicators(s: Subject, *, position: int = 0, cmap: str = DEFAULT_CMAP, color_range=None, global_view=False, **_):
-    assert s.analysis is not None
-    if global_view:
-        return global_paint(s.analysis)
-    return indicator_paint(s.analysis, position, cmap=cmap, color_range=color_range)
+def sv_title(analysis: MapAnalysis) -> str:
+    """What each k of an analysis is, for the singular-value chart's title."""
+    return f"singular values at scale k = {analysis.k}\n(bases: {analysis.k} functions on N, {analysis.k_source} on M)"
 
 
-def _diagnosis(s: Subject) -> MapDiagnosis:
+def _chart(s: Subject, selected: int | None) -> Chart | None:
+    """The subject's chart: a collection's per-map norms of the shown function, else the singular values."""
+    if s.collection is not None:
+        c, j = s.collection, 0 if selected is None else selected
+        return Chart(
+            "bars",
+            c.block_norms[:, j],
+            s.map_index,
+            "how much each map distorts this function",
+            xlabel="map i",
+            ylabel=f"‖C_i V_{j + 1}‖",
+        )
+    if s.analysis is None:
+        return None
+    return Chart("singular values", s.analysis.singular_values, selected, sv_title(s.analysis))
+
+
+def _picture(
+    s: Subject,
+    sel: Selection,
+    paint: Paint,
+    *,
+    title: str,
+    view: str,
+    readout: Sequence[str] = (),
+    selected: int | None = None,
+    computed: Sequence[str] = (),
+    group: str = "views",
+    legend: Sequence[tuple[str, np.ndarray]] = (),
+) -> Picture:
+    """A map's picture: the paint on its two panes, with the marks, the frames' notes and the chart."""
+    marks = np.asarray(sel.landmarks, dtype=np.int64)
+    rgb = mark_colours(marks.size)
+    picked = sel.picked
+    sides = []
+    for n, (side, role, shape) in enumerate((("source", s.roles[0], s.source), ("target", s.roles[1], s.target))):
+        on_target = n == 1
+        if on_target and s.map is None:  # the images of marked points need the point map
+            shown, at = np.zeros(0, dtype=np.int64), None
+        elif on_target:
+            assert s.map is not None
+            shown, at = s.map[marks], None if picked is None else int(s.map[picked])
+        else:
+            shown, at = marks, picked
+        sides.append(
+            Pane(
+                side,
+                role,
+                shape,
+                s.frames[n],
+                **paint.side(side),
+                marks=shown,
+                mark_rgb=rgb[: shown.size],
+                picked=at,
+                pickable=s.pickable and not on_target,
+                # a target the map laid on its source is seen from the source's side
+                camera="source" if on_target and s.frames.turned else None,
+            )
+        )
+    return Picture(
+        title,
+        view,
+        tuple(sides),
+        Bar(paint.bar_label, paint.cmap, paint.range),
+        notes=tuple(s.frames.notes),
+        readout=tuple(readout),
+        chart=_chart(s, selected),
+        lines=sel.lines,
+        computed=frozenset(computed),
+        group=group,
+        legend=tuple(legend),
+    )
+
+
+def _picked_line(s: Subject, sel: Selection, value: np.ndarray | None = None) -> list[str]:
+    """Where the picked vertex goes, the shown function's value there, and the local area ratio."""
+    x = sel.picked
+    if x is None:
+        return []
+    if s.map is None:
+        return [f"vertex x = {x} on M (no point map: T(x) is not known)"]
+    y = int(s.map[x])
+    lines = [f"vertex x = {x} on M → T(x) = {y} on N"]
+    if value is not None:
+        lines.append(f"w∘T(x) = w(T(x)) = {value[y]:.4g}")
+    if s.analysis is not None:
+        ratio = s.analysis.source_basis.mass[x] / s.analysis.target_basis.mass[y]
+        lines.append(f"local area ratio μ_M(x)/μ_N(T(x)) = {ratio:.3g}")
+    return lines
+
+
+def _orientation_line(orientation) -> str:
+    return f"{100 * orientation.reversed_fraction:.0f}% of triangles reversed: {THEME.verdicts[orientation.verdict]}"
+
+
+# -- the views ----------------------------------------------------------------------------------
+def _indicators(s: Subject, sel: Selection) -> Picture:
+    a = s.analysis
+    assert a is not None
+    j = sel.position
+    if sel.global_view:
+        return _picture(
+            s,
+            sel,
+            global_paint(a),
+            title="global view (XYZ colour transfer)",
+            view="global",
+            readout=_picked_line(s, sel),
+            selected=j,
+            computed=("analysis", "map"),
+        )
+    j = indicator_position(a, j)
+    paint = indicator_paint(a, j, cmap=sel.cmap, color_range=sel.color_range)
+    value = float(a.singular_values[j])
+    end = "stretch" if value >= 1 else "shrink"
+    readout = [f"s{j + 1} = {value:.4f} ({end})", *_picked_line(s, sel, paint.target)]
+    return _picture(
+        s,
+        sel,
+        paint,
+        title=f"{end}: #{j + 1}, s = {value:.3f}",
+        view="indicators",
+        readout=readout,
+        selected=j,
+        computed=("analysis",),
+        group="indicators",
+    )
+
+
+def _diagnosed(s: Subject) -> MapDiagnosis:
     assert s.diagnosis is not None
     return s.diagnosis()
 
 
-def _texture(s: Subject, *, pattern_size: float = PATTERN_SIZE, **_):
-    return texture_paint(s.source, s.target, s.map, s.frames[1], pattern_size=pattern_size)
+def _diagnosis_lines(s: Subject, sel: Selection, d: MapDiagnosis) -> list[str]:
+    lines = [f"median score {np.median(d.score):.2f}; {len(d.regions)} region(s), {100 * d.problem_area:.1f}% of M"]
+    if not d.regions:
+        lines.append("no problem region: no part of M scores above the region level")
+    lines.append(f"{100 * d.orientation:.0f}% of triangles reversed: {THEME.verdicts[d.verdict]}")
+    x = sel.picked
+    if x is not None:
+        parts = ", ".join(f"{name} {values[x]:.3g}" for name, values in d.components.items())
+        lines.append(f"vertex x = {x} → T(x) = {int(d.map[x])}: score {d.score[x]:.2f} ({parts})")
+    return lines
 
 
-def _error(s: Subject, **_):
+def _region_legend(d: MapDiagnosis) -> list[tuple[str, np.ndarray]]:
+    """One line per coloured region, in its colour."""
+    names = (d.source.name or "M", d.target.name or "N")
+    return [
+        (f"region {i + 1}: {r.describe(*names)}", REGION_PALETTE[i])
+        for i, r in enumerate(d.regions[: len(REGION_PALETTE)])
+    ]
+
+
+def _regions(s: Subject, sel: Selection) -> Picture:
+    d = _diagnosed(s)
+    return _picture(
+        s,
+        sel,
+        regions_paint(d),
+        title="regions",
+        view="regions",
+        readout=_diagnosis_lines(s, sel, d),
+        computed=("diagnosis",),
+        legend=_region_legend(d),
+    )
+
+
+def _score(s: Subject, sel: Selection) -> Picture:
+    d = _diagnosed(s)
+    # the score has its own range (0 to twice the region level and more): color_range fixes the indicators'
+    return _picture(
+        s,
+        sel,
+        score_paint(d),
+        title="score",
+        view="score",
+        readout=_diagnosis_lines(s, sel, d),
+        computed=("diagnosis",),
+        legend=_region_legend(d),
+    )
+
+
+def _texture(s: Subject, sel: Selection) -> Picture:
+    pattern = s.frames[1] if s.pattern_frame is None else s.pattern_frame
+    paint = texture_paint(s.source, s.target, s.map, pattern, pattern_size=sel.pattern_size)
+    orientation = s.frames.orientation
+    readout = ([] if orientation is None else [_orientation_line(orientation)]) + _picked_line(s, sel)
+    if s.collection is not None:
+        return _picture(
+            s,
+            sel,
+            paint,
+            title=f"texture: map {s.map_index}",
+            view="texture",
+            readout=_collection_lines(s, sel)[1:] + readout,
+            selected=sel.position,
+            computed=("map",),
+            group="texture",
+        )
+    return _picture(s, sel, paint, title="texture", view="texture", readout=readout, computed=("map",))
+
+
+def _error(s: Subject, sel: Selection) -> Picture:
     assert s.truth is not None
-    return error_paint(s.truth[0], s.target.n_vertices, s.truth[1])
+    errors, known = s.truth
+    readout = [f"true geodesic error: median {np.median(errors):.3f}, largest {errors.max():.3f} √area"]
+    if sel.picked is not None:
+        readout.append(f"vertex x = {sel.picked}: error {errors[sel.picked]:.3f} √area")
+    return _picture(
+        s,
+        sel,
+        error_paint(errors, s.target.n_vertices, known),
+        title="true error",
+        view="error",
+        readout=readout,
+        computed=("truth",),
+    )
 
 
-def _joint(s: Subject, *, position: int = 0, cmap: str = DEFAULT_CMAP, color_range=None, **_):
-    assert s.collection is not None
-    return joint_paint(s.collection, position, s.map_index, cmap=cmap, color_range=color_range)
+def _collection_lines(s: Subject, sel: Selection) -> list[str]:
+    c, i, j = s.collection, s.map_index, sel.position
+    assert c is not None
+    return [
+        f"joint function w{j + 1}: s = {c.singular_values[j]:.3f}",
+        f"shown: map {i} ({c.sources[i].name or 'source'}), ‖C_i V_j‖ = {c.block_norms[i, j]:.3f}",
+    ]
 
 
-#: Every view, in the order the inspectors offer them (see the table at the top of this module).
+def _joint(s: Subject, sel: Selection) -> Picture:
+    c, i, j = s.collection, s.map_index, sel.position
+    assert c is not None
+    return _picture(
+        s,
+        sel,
+        joint_paint(c, j, i, cmap=sel.cmap, color_range=sel.color_range),
+        title=f"joint function w{j + 1}: s = {c.singular_values[j]:.3f}, shown on map {i}",
+        view="joint",
+        readout=_collection_lines(s, sel),
+        selected=j,
+        computed=("collection",),
+        group="joint functions",
+    )
+
+
+def _values(pictures: Sequence[Picture]) -> list[np.ndarray]:
+    return [p.values for pic in pictures for p in pic.panes if p.values is not None]
+
+
+#: Every view, in the order the inspectors offer them.
 VIEWS: dict[str, View] = {
     v.name: v
     for v in (
-        View("indicators", "the paper's indicators: w∘T on M, w on N, one scale", frozenset({"analysis"}), _indicators),
+        View(
+            "indicators",
+            "the paper's indicators: w∘T on M, w on N, one scale",
+            frozenset({"analysis"}),
+            _indicators,
+            measures="indicator values",
+            joint_range=lambda pictures, sel: sel.color_range or shared_range(*_values(pictures)),
+            by_position=True,
+            variants=((frozenset({"map"}), {"global_view": True}),),
+        ),
         View(
             "joint",
             "a joint function of the collection on N, its pull-back on a source",
             frozenset({"collection"}),
             _joint,
+            measures="joint function values",
+            by_position=True,
         ),
         View(
             "regions",
             "diagnosis regions on M, their images on N in the same colours",
             frozenset({"diagnosis"}),
-            lambda s, **_: regions_paint(_diagnosis(s)),
+            _regions,
         ),
         View(
             "score",
             "the diagnosis score on M; on N the mean score of the vertices mapped there",
             frozenset({"diagnosis"}),
-            lambda s, *, color_range=None, **_: score_paint(_diagnosis(s), color_range=color_range),
+            _score,
+            measures="diagnosis score",
+            # every map's score on one scale: the sources' scores decide it
+            joint_range=lambda pictures, sel: score_range(
+                np.concatenate([pic.panes[0].values for pic in pictures if pic.panes[0].values is not None])
+            ),
         ),
         View("texture", "checks on N carried to M through the map, one colour per face", frozenset({"map"}), _texture),
-        View("error", "the true geodesic error on M (√area)", frozenset({"truth"}), _error),
+        View(
+            "error",
+            "the true geodesic error on M (√area)",
+            frozenset({"truth"}),
+            _error,
+            measures="true geodesic error / √area",
+        ),
     )
 }
+
+
+#: Indicators an offline page offers from each end of the spectrum (stretch and shrink).
+DEFAULT_FUNCTIONS = 5
+
+
+def menu_positions(k: int, shown: int, n_functions: int = DEFAULT_FUNCTIONS) -> list[int]:
+    """The positions of a function a page offers: ``n_functions`` from each end, and the one shown."""
+    r = min(int(n_functions), k)
+    positions = list(dict.fromkeys([*range(r), *range(k - 1, k - 1 - r, -1)]))
+    return positions if shown in positions else [*positions, shown]
 
 
 def offered_views(has: set[str] | frozenset[str]) -> tuple[str, ...]:
     """The names of the views whose needs are all in ``has``, in :data:`VIEWS` order."""
     return tuple(name for name, v in VIEWS.items() if v.needs <= set(has))
+
+
+def side_by_side(names: Sequence[str], pictures: Sequence[Picture], view: View, sel: Selection, title: str) -> Picture:
+    """Several maps' pictures of one view as one picture: a column per map (its source above its
+    target, its notes and readout), every value on one scale (:attr:`View.joint_range`)."""
+    lo_hi = None if view.joint_range is None else view.joint_range(pictures, sel)
+    panes, columns = [], []
+    for i, (name, pic) in enumerate(zip(names, pictures)):
+        ids = []
+        for pane in pic.panes:
+            ids.append(f"{pane.id}-{i}")
+            # each shape is seen from one side in every column: the first column's camera
+            camera = f"{pane.camera or pane.id}-0"
+            scale = pane.range if lo_hi is None else lo_hi
+            panes.append(replace(pane, id=ids[-1], role=f"{name}: {pane.id}", camera=camera, range=scale))
+        columns.append(Column(name, tuple(ids), pic.notes, pic.readout, pic.legend))
+    first = pictures[0]
+    bar = first.bar if lo_hi is None else Bar(f"{view.measures}, one scale for every map", first.bar.cmap, lo_hi)
+    return Picture(
+        title,
+        first.view,
+        tuple(panes),
+        bar,
+        columns=tuple(columns),
+        computed=frozenset().union(*(p.computed for p in pictures)),
+        group=first.group,
+    )

@@ -12,7 +12,7 @@ from ..analysis import MapAnalysis
 from ..diagnosis import MapDiagnosis
 from ..formats import ShapeLike, as_shape
 from .colors import DEFAULT_CMAP, checked_range, shared_range, to_rgb
-from .display import indicator_paint, needs_shapes, regions_paint, score_paint
+from .paints import indicator_paint, needs_shapes, regions_paint, score_paint
 
 __all__ = ["save_ply", "to_polyscope"]
 
@@ -36,7 +36,7 @@ def save_ply(
     shape : Shape-like or MapAnalysis
         The mesh, with ``values``; or an analysis, whose indicator ``index`` is
         written on the ``role`` shape exactly as every view shows it
-        (:func:`mapwidget.viz.display.indicator_paint`: ``w∘T`` or ``Φ_M U`` on
+        (:func:`mapwidget.viz.paints.indicator_paint`: ``w∘T`` or ``Φ_M U`` on
         the source, ``w`` on the target), coloured under the range shared by
         both shapes, so that the two files of one indicator read on one scale.
     values : (n_vertices,) array_like, optional

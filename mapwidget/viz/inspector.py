@@ -6,9 +6,10 @@ the pair of 3D scenes (:class:`PairScene`), the controls (bound both ways to
 the traits), the readout, the singular-value plot and the colour bar. What
 each view paints comes from :mod:`mapwidget.viz.display`.
 
-Selection changes (index, stretch/shrink, k, colour map, global view) only
-recompute colours and send the two uint8 colour buffers (3 bytes per vertex)
-plus two small PNGs; the geometry is sent once. A measure change re-solves
+Every change draws the inspector's :meth:`~mapwidget.viz.model.MapModel.picture`
+(the one its page and its PNG draw too): a selection change (index,
+stretch/shrink, k, colour map, global view) sends only the two uint8 colour
+buffers (3 bytes per vertex) and what text changed; the geometry is sent once. A measure change re-solves
 the bases (once per measure: the correspondence keeps them). Linked cameras
 follow each other by pose sync through Python when an interaction ends (a
 front-end jslink of the poses blanked a view).
@@ -16,34 +17,40 @@ front-end jslink of the poses blanked a view).
 
 from __future__ import annotations
 
-import html
-import re
-
 import ipywidgets as w
 import numpy as np
 
 from ..analysis import OPERATORS
 from ..formats import load_map, load_shape
-from .colors import DEFAULT_CMAP, POINT_PALETTE, REGION_PALETTE
-from .display import Paint, global_paint
-from .html import DEFAULT_FUNCTIONS, Pane, document, indicator_states, paint_state, write_page
+from .colors import DEFAULT_CMAP
+from .html import pair_title
 from .model import MapModel
-from .plot import SingularValuePlot
+from .picture import Picture
+from .plot import ChartImage
 from .scene import ShapeView
-from .static import plot_analysis, plot_diagnosis, plot_shapes, plot_texture, sv_title
-from .widget import CMAPS, ColorBar, Inspector, note_html, pattern_slider, plot_layout, up_menu
+from .widget import (
+    CMAPS,
+    ColorBar,
+    Inspector,
+    heading_html,
+    notes_html,
+    pattern_slider,
+    plot_layout,
+    readout_html,
+    up_menu,
+)
 
 __all__ = ["MapInspector", "PairScene"]
 
-
-def _subscripts(text: str) -> str:
-    """``w12`` as w<sub>12</sub> (and s, U): the display rules' plain labels, typeset for HTML."""
-    return re.sub(r"\b([wsU])(\d+)(?![\d.])", r"\1<sub>\2</sub>", text)
+#: The traits only the live view draws (the cameras' link and the wireframe): no picture changes.
+LIVE = frozenset({"linked", "wireframe"})
 
 
 class PairScene:
     """The two 3D views of a map: colours, marked points and their images, the picked vertex,
     the wireframe, and cameras that follow each other.
+
+    It draws the two panes of the model's pictures (:meth:`draw`).
 
     Parameters
     ----------
@@ -99,28 +106,13 @@ class PairScene:
         follow(a, b)
         follow(b, a)
 
-    def draw(self, names, paint: Paint | None):
-        m = self.model
-        if names & m.GEOMETRY:
-            self.source_view.set_frame(m.frames[0])
-            self.target_view.set_frame(m.frames[1])
-        if "linked" in names:
-            self.link()
-        if "wireframe" in names:
-            self.source_view.wireframe.visible = self.target_view.wireframe.visible = m.wireframe
-        if "landmarks" in names:
-            colours = POINT_PALETTE[np.arange(len(m.landmarks)) % len(POINT_PALETTE)]
-            self.source_view.set_points(m.landmarks, colours)
-            images = m.image_of(m.landmarks)
-            self.target_view.set_points([] if images is None else images, colours)
-        if paint is not None:
-            self.source_view.paint(paint, "source")
-            self.target_view.paint(paint, "target")
-        if names & m.READOUT:
-            x = m.selected_vertex
-            self.source_view.mark(x)
-            image = None if x is None else m.image_of([x])
-            self.target_view.mark(None if image is None else int(image[0]))
+    def draw(self, picture: Picture) -> None:
+        """Show the picture's two panes (source, target): only what changed is sent."""
+        for view, pane in zip((self.source_view, self.target_view), picture.panes):
+            view.show(pane)
+
+    def show_wireframe(self, on: bool) -> None:
+        self.source_view.wireframe.visible = self.target_view.wireframe.visible = bool(on)
 
 
 class MapInspector(MapModel, Inspector, w.VBox):
@@ -305,18 +297,14 @@ class MapInspector(MapModel, Inspector, w.VBox):
         self.wireframe_box = w.Checkbox(description="wireframe", style=wide)
         self.add_landmark_button = w.Button(description="mark vertex", tooltip="add the picked vertex to the landmarks")
         self.clear_landmarks_button = w.Button(description="clear marks", tooltip="remove all landmarks")
-        self.sv_plot = SingularValuePlot()
+        self.chart = ChartImage()
         self.sv_image = w.Image(format="png", layout=plot_layout())
         self.colorbar = ColorBar(width)
         self.readout = w.HTML()
         self.status = w.HTML()
 
-        titles = w.HBox(
-            [
-                w.HTML(f"<b>source M</b>: {html.escape(self.source.name or '')}", layout=w.Layout(width=f"{width}px")),
-                w.HTML(f"<b>target N</b>: {html.escape(self.target.name or '')}", layout=w.Layout(width=f"{width}px")),
-            ]
-        )
+        self.headings = [w.HTML(layout=w.Layout(width=f"{width}px")) for _ in range(2)]
+        titles = w.HBox(self.headings)
         controls = w.VBox(
             [
                 self.view_buttons,
@@ -394,148 +382,26 @@ class MapInspector(MapModel, Inspector, w.VBox):
             self._sync_control("index")
 
     def _draw(self, names):
-        paint = self.paint() if names & self.COLOURS else None
-        self.scene.draw(names, paint)
-        if names & self.GEOMETRY:
-            self.note.value = note_html(self.frames)
-        if paint is not None:
-            self._draw_colorbar(paint)
-        if names & self.PLOT:
-            a = self.analysis
-            self.sv_image.value = self.sv_plot.render(a.singular_values, self.selected_index, title=sv_title(a))
-        if names & self.READOUT:
-            if self.view == "indicators":
-                self._indicator_readout()
-            else:
-                self._diagnosis_readout()
-
-    def _draw_colorbar(self, paint: Paint):
-        label = _subscripts(html.escape(paint.bar_label))
-        if paint.range is None or paint.cmap is None:
-            self.colorbar.hide(label)
-        else:
-            self.colorbar.show(paint.cmap, *paint.range, label)
-
-    def _indicator_readout(self):
-        a = self.analysis
-        j = self.selected_index
-        x = self.selected_vertex
-        head = f"<b>s_{j + 1} = {a.singular_values[j]:.4f}</b> ({'stretch' if a.singular_values[j] >= 1 else 'shrink'})"
-        if x is None:
-            self.readout.value = head + "<br><i>double-click the source to pick a vertex</i>"
+        if "linked" in names:
+            self.scene.link()
+        if "wireframe" in names:
+            self.scene.show_wireframe(self.wireframe)
+        if not names - LIVE:
             return
-        if a.map is None:
-            self.readout.value = f"{head}<br>vertex x = {x} on M (no point map: T(x) is not known)"
-            return
-        y = int(a.map[x])
-        w_n = a.indicators(j).target_functions[:, 0]
-        ratio = a.source_basis.mass[x] / a.target_basis.mass[y]
-        self.readout.value = (
-            f"{head}<br>vertex x = {x} on M → T(x) = {y} on N<br>"
-            f"w∘T(x) = w(T(x)) = {w_n[y]:.4g}<br>"
-            f"local area ratio μ_M(x)/μ_N(T(x)) = {ratio:.3g}"
-        )
-
-    def _diagnosis_readout(self):
-        d = self.diagnosed()
-        rows = []
-        for i, r in enumerate(d.regions[: len(REGION_PALETTE)]):
-            colour = "#" + "".join(f"{int(255 * c):02x}" for c in REGION_PALETTE[i])
-            rows.append(
-                f"<span style='color:{colour}'>&#9632;</span> region {i + 1}: "
-                f"{html.escape(r.describe(d.source.name or 'M', d.target.name or 'N'))}"
-            )
-        if not rows:
-            rows.append("no problem region: no part of M scores above the region level")
-        verdict = {
-            "kept": "orientation kept",
-            "unclear": "<b>orientation UNCLEAR</b>: between kept and mirrored",
-            "mirrored": "<b>FLIPPED</b>: the map mirrors the shape",
-        }[d.verdict]
-        rows.append(f"{100 * d.orientation:.0f}% of triangles reversed: {verdict}")
-        x = self.selected_vertex
-        if x is not None:
-            parts = ", ".join(f"{name} {values[x]:.3g}" for name, values in d.components.items())
-            rows.append(f"vertex x = {x} → T(x) = {int(d.map[x])}: score {d.score[x]:.2f} ({parts})")
-        self.readout.value = "<br>".join(rows)
+        picture = self.picture()
+        self.scene.draw(picture)
+        for heading, pane in zip(self.headings, picture.panes):
+            heading.value = heading_html(pane)
+        self.note.value = notes_html(picture.notes)
+        self.colorbar.show_bar(picture.bar)
+        hint = "double-click the source to pick a vertex" if self.selected_vertex is None else ""
+        self.readout.value = readout_html(picture.legend, picture.readout, hint)
+        if picture.chart is not None:
+            png = self.chart.render(picture.chart)
+            if png is not getattr(self, "_chart_png", None):  # the same bytes: the chart did not change
+                self.sv_image.value = self._chart_png = png
 
     # -- output ------------------------------------------------------------------------
-    def save_png(self, path, **kwargs):
-        """Static figure of the current view (both shapes, shared scale, singular values; or the diagnosis)."""
-        fig = self._snapshot_figure(**kwargs)
-        fig.savefig(path, dpi=kwargs.get("dpi", 110), bbox_inches="tight")
-        return fig
-
-    def page(self, n_functions: int = DEFAULT_FUNCTIONS) -> str:
-        """One self-contained, offline HTML page of the inspector's views, starting at the one shown now.
-
-        The page's menu holds ``n_functions`` indicators from each end (and the
-        one shown now), the global view, the diagnosis' regions and score, and
-        the true error when there is a ground truth; colours, colour map and
-        range are the inspector's. It is what the ``"html"`` renderer shows.
-        """
-        a = self.analysis
-        r = min(int(n_functions), a.k)
-        positions = list(dict.fromkeys([*range(r), *range(a.k - 1, a.k - 1 - r, -1)]))
-        if self.selected_index not in positions:
-            positions.append(self.selected_index)
-        sides = {"source": "source", "target": "target"}
-        states = indicator_states(a, positions, cmap=self.cmap, color_range=self.color_range)
-        start = positions.index(self.selected_index)
-        views = {}
-        if a.map is not None:
-            views["global"] = paint_state(global_paint(a), sides, "global view (XYZ colour transfer)", "views")
-        for view in self.views[1:]:
-            views[view] = paint_state(self.paint(view), sides, view, "views")
-        shown = "global" if self.view == "indicators" and self.global_view else self.view
-        if shown in views:
-            start = len(states) + list(views).index(shown)
-        states += list(views.values())
-        return document(
-            f"{self.source.name or 'source'} -> {self.target.name or 'target'}",
-            [
-                Pane("source", "source M", self.source, self.frames[0]),
-                Pane("target", "target N", self.target, self.frames[1]),
-            ],
-            states,
-            start=start,
-            singular_values=a.singular_values,
-            k=a.k,
-            subtitle=f"k = {a.k}" + ("" if a.operator == "area" else f", {a.operator}") + _note(self.frames),
-        )
-
-    def save_html(self, path, n_functions: int = DEFAULT_FUNCTIONS):
-        """Write :meth:`page` to one self-contained, offline HTML file (its folder must exist)."""
-        write_page(self.page(n_functions), path)
-
-    def _snapshot_figure(self, **kwargs):
-        kwargs.pop("dpi", None)
-        if self.view in ("regions", "score"):
-            return plot_diagnosis(self.diagnosed(), up=self.frames.up, **kwargs)
-        if self.view == "texture":
-            return plot_texture(self.analysis, pattern_size=self.pattern_size, up=self.frames.up, **kwargs)
-        if self.view == "error":
-            paint = self.paint()
-            assert paint.source is not None and paint.cmap is not None  # the error view paints values
-            return plot_shapes(
-                [(self.source, paint.source, f"{paint.source_label} on M")],
-                cmap=paint.cmap,
-                colorbar=True,
-                up=self.frames[0],
-                **kwargs,
-            )
-        return plot_analysis(
-            self.analysis,
-            index=self.selected_index,
-            cmap=self.cmap,
-            color_range=self.color_range,
-            up=self.frames.up,
-            points=self.marked(),
-            lines=self.lines,
-            **kwargs,
-        )
-
-
-def _note(frames) -> str:
-    """The frames' note for a subtitle ("" when source and target frames agree)."""
-    return f" · {frames.note}" if frames.note else ""
+    def page_title(self) -> str:
+        """The title of the inspector's offline page."""
+        return pair_title(self.source, self.target)

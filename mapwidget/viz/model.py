@@ -10,8 +10,9 @@ derived state follows; a value a trait cannot take raises a one-line
 What the inspectors share lives in the base classes: :class:`ColourState`
 (``cmap``, ``color_range``), :class:`SelectionState` (``index``, ``end``, the
 position they name), :class:`TextureState` (``pattern_size``) and
-:class:`UpState` (``up``). Which views each offers and what they paint come
-from the one registry, :data:`mapwidget.viz.display.VIEWS`.
+:class:`UpState` (``up``). Which views each offers and what their pictures show come
+from the one registry, :data:`mapwidget.viz.display.VIEWS`: a model keeps
+state, and :meth:`MapModel.picture` asks the registry for the picture of it.
 """
 
 from __future__ import annotations
@@ -34,17 +35,9 @@ from ..nearest import nearest_neighbors
 from ..spec import SpectralSpec, pair_spec
 from .camera import PairViews
 from .colors import DEFAULT_CMAP, checked_range
-from .display import (
-    PATTERN_SIZE,
-    VIEWS,
-    Paint,
-    Subject,
-    checked_pattern_size,
-    frames_of,
-    indicator_paint,
-    needs_shapes,
-    offered_views,
-)
+from .display import DEFAULT_FUNCTIONS, VIEWS, Selection, Subject, menu_positions, offered_views
+from .paints import PATTERN_SIZE, checked_pattern_size, frames_of, indicator_paint, needs_shapes
+from .picture import Picture
 
 __all__ = [
     "Model",
@@ -166,7 +159,7 @@ class SelectionState(ColourState):
 
 
 class TextureState(Model):
-    """``pattern_size``: the edge of a check of the texture view (:func:`mapwidget.viz.display.texture_paint`)."""
+    """``pattern_size``: the edge of a check of the texture view (:func:`mapwidget.viz.paints.texture_paint`)."""
 
     pattern_size = FloatTrait(PATTERN_SIZE, help="edge of a texture check (fraction of the radius)").tag(sync=True)
 
@@ -290,14 +283,6 @@ class MapModel(SelectionState, TextureState, UpState):
         "pattern_size",
         "up",
     )
-    #: What the colours depend on (the texture's checks lie in the target's frame); the
-    #: singular-value plot; the readout; the shapes' positions.
-    COLOURS = frozenset(
-        {"index", "end", "k", "measure", "operator", "cmap", "color_range", "global_view", "view", "pattern_size", "up"}
-    )
-    PLOT = frozenset({"index", "end", "k", "measure", "operator", "view"})
-    READOUT = COLOURS | {"selected_vertex"}
-    GEOMETRY = frozenset({"up"})
 
     def __init__(
         self,
@@ -372,7 +357,8 @@ class MapModel(SelectionState, TextureState, UpState):
         self.measures = tuple(MEASURES) + (() if label in MEASURES else ("custom",))
         # a functional map given as a matrix has no point map to diagnose or transfer
         has = {"analysis"} | ({"map", "diagnosis"} if full.map is not None else set())
-        self.views: tuple[str, ...] = offered_views(has | ({"truth"} if t_true is not None else set()))
+        self._has = frozenset(has | ({"truth"} if t_true is not None else set()))
+        self.views: tuple[str, ...] = offered_views(self._has)
         self.analysis = self._at(full, min(k, full.max_k))
         up = up_trait_value(up)
         # the view frames of both shapes: the target laid beside the source by the map
@@ -506,7 +492,7 @@ class MapModel(SelectionState, TextureState, UpState):
         return self.diagnosis
 
     def subject(self) -> Subject:
-        """What the views paint from (:class:`mapwidget.viz.display.Subject`)."""
+        """What the views picture (:class:`mapwidget.viz.display.Subject`)."""
         truth = None if self._truth_error is None else (self._truth_error, self._truth_known)
         return Subject(
             self.source,
@@ -516,22 +502,42 @@ class MapModel(SelectionState, TextureState, UpState):
             analysis=self.analysis,
             diagnosis=self.diagnosed,
             truth=truth,
+            pickable=True,
         )
 
-    def paint(self, view: str | None = None) -> Paint:
-        """What ``view`` (default the current one) paints on both shapes (:data:`mapwidget.viz.display.VIEWS`)."""
-        view = self.view if view is None else view
-        return VIEWS[view].paint(
-            self.subject(),
-            position=self.selected_index,
+    def selection(self, position: int | None = None, global_view: bool | None = None) -> Selection:
+        """The state a picture shows (:class:`mapwidget.viz.display.Selection`); ``position``
+        (0-based) and ``global_view`` override the traits'."""
+        return Selection(
+            position=self.selected_index if position is None else int(position),
             cmap=self.cmap,
-            color_range=None if view == "score" else self.color_range,
-            global_view=self.global_view,
+            color_range=self.color_range,
+            global_view=self.global_view if global_view is None else bool(global_view),
             pattern_size=self.pattern_size,
+            picked=self.selected_vertex,
+            landmarks=tuple(self.landmarks),
+            lines=self.lines,
         )
+
+    def picture(self, view: str | None = None, **state) -> Picture:
+        """The picture of ``view`` (default the current one) in the current state, as every renderer
+        draws it; ``state`` overrides ``position`` or ``global_view`` (:meth:`selection`)."""
+        view = self.view if view is None else one_of("view", view, self.views)
+        return VIEWS[view].picture(self.subject(), self.selection(**state))
+
+    def menu(self, n_functions: int = DEFAULT_FUNCTIONS) -> list[dict]:
+        """The pictures an offline page offers, as :meth:`picture` arguments: every view, the ones
+        of an indicator at ``n_functions`` positions from each end (and the one shown)."""
+        positions = menu_positions(self.analysis.k, self.selected_index, n_functions)
+        entries: list[dict] = []
+        for name in self.views:
+            view = VIEWS[name]
+            entries += [{"view": name, "position": j} for j in positions] if view.by_position else [{"view": name}]
+            entries += [{"view": name, **extra} for needs, extra in view.variants if needs <= self._has]
+        return entries
 
     def current_values(self) -> tuple[np.ndarray, np.ndarray]:
-        """(values on M, w on N) of the shown indicator (see :func:`mapwidget.viz.display.indicator_paint`)."""
+        """(values on M, w on N) of the shown indicator (see :func:`mapwidget.viz.paints.indicator_paint`)."""
         p = indicator_paint(self.analysis, self.selected_index)
         assert p.source is not None and p.target is not None
         return p.source, p.target

@@ -1,10 +1,11 @@
-"""Matplotlib images for the widget: the singular-value plot and the colour bar.
+"""Matplotlib images for the widget: a picture's chart and the colour bar.
 
 Rendered off-screen (Agg) to PNG bytes and shown in ``ipywidgets.Image``, so
-no front-end extension beyond ipywidgets is needed. A selection change only
-moves the marker: the plot's background is drawn once per set of singular
-values and the marker is blitted onto it (a few milliseconds instead of a
-full redraw's ~80 ms).
+no front-end extension beyond ipywidgets is needed. The chart is drawn by the
+matplotlib renderer (:func:`mapwidget.viz.mpl.draw_chart`); a selection change
+of the singular values only moves the marker: the plot's background is drawn
+once per set of singular values and the marker is blitted onto it (a few
+milliseconds instead of a full redraw's ~80 ms).
 """
 
 from __future__ import annotations
@@ -14,9 +15,11 @@ from typing import Any
 
 import numpy as np
 
-from .static import plot_singular_values
+from .mpl import draw_chart
+from .picture import Chart
+from .theme import THEME
 
-__all__ = ["SingularValuePlot", "colorbar_png", "png_bytes", "agg_figure", "canvas_png"]
+__all__ = ["ChartImage", "colorbar_png", "png_bytes", "agg_figure", "canvas_png"]
 
 
 def png_bytes(rgb):
@@ -42,8 +45,8 @@ def canvas_png(canvas):
     return png_bytes(np.asarray(canvas.buffer_rgba())[..., :3])
 
 
-class SingularValuePlot:
-    """The s_i-against-i plot with a movable selection marker.
+class ChartImage:
+    """A picture's :class:`~mapwidget.viz.picture.Chart` as PNG bytes, with a movable selection marker.
 
     Parameters
     ----------
@@ -54,32 +57,38 @@ class SingularValuePlot:
     def __init__(self, width=360, height=260):
         self.figure, self.canvas = agg_figure(width, height)
         self.ax = self.figure.add_subplot(1, 1, 1)
-        self._values: np.ndarray | None = None
+        self._drawn: tuple | None = None  # what the background shows
         self._background: Any = None
         self._marker: Any = None
+        self._png: tuple[tuple, bytes] | None = None
 
-    def _draw_background(self, singular_values, title):
+    def _draw_background(self, chart: Chart, key: tuple) -> None:
         self.ax.clear()
-        plot_singular_values(self.ax, singular_values)
-        if title:
-            self.ax.set_title(title, fontsize=9)
+        # the singular values without their selection (it is blitted on); bars with theirs
+        draw_chart(self.ax, chart if chart.kind == "bars" else Chart(chart.kind, chart.values, None, chart.title), 9)
         self.figure.tight_layout()
         self.canvas.draw()
         self._background = self.canvas.copy_from_bbox(self.figure.bbox)
         self._marker = self.ax.scatter(
-            [1], [singular_values[0]], s=130, facecolors="none", edgecolors="k", linewidths=1.6, animated=True
+            [1], [chart.values[0]], s=130, facecolors="none", edgecolors=THEME.selection, linewidths=1.6, animated=True
         )
-        self._values = np.array(singular_values, copy=True)
+        self._drawn = key
 
-    def render(self, singular_values, selected, title=None):
-        """PNG bytes of the plot with ``selected`` (0-based) marked."""
-        s = np.asarray(singular_values)
-        if self._values is None or self._values.shape != s.shape or not np.array_equal(self._values, s):
-            self._draw_background(s, title)
+    def render(self, chart: Chart) -> bytes:
+        """PNG bytes of the chart (the same bytes object again while the chart shows the same)."""
+        values = np.asarray(chart.values)
+        key = (chart.kind, values.tobytes(), chart.title, chart.selected if chart.kind == "bars" else None)
+        full = (*key, chart.selected)
+        if self._png is not None and self._png[0] == full:
+            return self._png[1]
+        if self._drawn != key:
+            self._draw_background(chart, key)
         self.canvas.restore_region(self._background)
-        self._marker.set_offsets([[selected + 1, s[selected]]])
-        self.ax.draw_artist(self._marker)
-        return canvas_png(self.canvas)
+        if chart.kind != "bars" and chart.selected is not None:
+            self._marker.set_offsets([[chart.selected + 1, values[chart.selected]]])
+            self.ax.draw_artist(self._marker)
+        self._png = (full, canvas_png(self.canvas))
+        return self._png[1]
 
 
 def colorbar_png(cmap, width=420, height=18):

@@ -18,7 +18,7 @@ from ..evaluation import RANKING, ROW_FIELDS, rank_correlation
 from ..shape import Shape
 from .camera import frame, pair_views, standing
 from .colors import SCORE_CMAP
-from .static import draw_shape
+from .mpl import draw_shape
 
 __all__ = ["write_report", "write_diagnosis_report", "thumbnail_png"]
 

@@ -1,4 +1,4 @@
-"""pythreejs views of one shape: geometry sent once, colours updated in place.
+"""The pythreejs renderer: one view per pane of a :class:`~mapwidget.viz.picture.Picture`, geometry sent once.
 
 Each shape is drawn in its own upright unit frame (:mod:`mapwidget.viz.camera`:
 up axis along +y, centred, scaled to radius 1), so two cameras with the same
@@ -15,11 +15,14 @@ import numpy as np
 
 from ..geometry import vertex_normals
 from .camera import FOV, camera_position, look_at_quaternion, unit_frame
+from .theme import THEME
 
-__all__ = ["ShapeView"]
+__all__ = ["ShapeView", "PictureScene"]
 
-#: Size of a landmark point on screen, in pixels.
-POINT_SIZE = 9.0
+
+def _bytes(rgb) -> np.ndarray:
+    """Colours in [0, 1] as the normalised uint8 buffer a view sends (3 bytes per vertex or corner)."""
+    return np.ascontiguousarray(np.rint(np.clip(np.asarray(rgb), 0.0, 1.0) * 255.0), dtype=np.uint8)
 
 
 class ShapeView:
@@ -49,15 +52,17 @@ class ShapeView:
     picker : pythreejs.Picker or None
     """
 
-    def __init__(self, shape, width=400, height=360, pickable=False, background="#e9ebef", up="+y"):
+    def __init__(self, shape, width=400, height=360, pickable=False, background=THEME.background, up="+y"):
         import pythreejs as p3
 
         self.shape = shape
+        self._frame = np.asarray(up) if not isinstance(up, str) else up
         self.positions = unit_frame(shape.vertices, up)
         n = shape.n_vertices
         # colours travel as normalised uint8 (3 bytes per vertex), the only
         # buffer a selection change sends
-        self.colors = p3.BufferAttribute(array=np.full((n, 3), 204, dtype=np.uint8), normalized=True)
+        grey = round(255 * THEME.placeholder)
+        self.colors = p3.BufferAttribute(array=np.full((n, 3), grey, dtype=np.uint8), normalized=True)
         self._position = p3.BufferAttribute(array=self.positions, normalized=False)
         self._normal = p3.BufferAttribute(
             array=vertex_normals(self.positions, shape.faces).astype(np.float32), normalized=False
@@ -77,21 +82,24 @@ class ShapeView:
         self.faceted = None  # the per-face mesh of set_face_colors, made on first use
         self._points: np.ndarray = np.zeros(0, dtype=np.int64)  # the vertices set_points shows, and their colours
         self._point_rgb: np.ndarray = np.zeros((0, 3))
+        self._placed = False  # set_points has run since the positions last changed
         self._marked: int | None = None
         self.marker = p3.Mesh(
-            geometry=p3.SphereBufferGeometry(radius=0.035, widthSegments=12, heightSegments=8),
-            material=p3.MeshLambertMaterial(color="#111111"),
+            geometry=p3.SphereBufferGeometry(radius=THEME.marker_radius, widthSegments=12, heightSegments=8),
+            material=p3.MeshLambertMaterial(color=THEME.marker),
             visible=False,
         )
         self.wireframe = p3.Mesh(
             geometry=geometry,
-            material=p3.MeshBasicMaterial(color="#202020", wireframe=True, transparent=True, opacity=0.35),
+            material=p3.MeshBasicMaterial(
+                color=THEME.wireframe, wireframe=True, transparent=True, opacity=THEME.wireframe_opacity
+            ),
             visible=False,
         )
         # one placeholder point: three.js is not given an empty buffer
         self.points = p3.Points(
             geometry=self._point_geometry(self.positions[:1], np.zeros((1, 3))),
-            material=p3.PointsMaterial(size=POINT_SIZE, sizeAttenuation=False, vertexColors="VertexColors"),
+            material=p3.PointsMaterial(size=THEME.point_size, sizeAttenuation=False, vertexColors="VertexColors"),
             visible=False,
         )
         # Hemisphere light from above plus a little ambient: the surface shades
@@ -99,8 +107,13 @@ class ShapeView:
         # are avoided: creating one makes pythreejs 2.4.2 log "Error setting
         # state: t.on is not a function" in JupyterLab 4 (their `shadow` object).
         lights = [
-            p3.HemisphereLight(color="#ffffff", groundColor="#1a1a1a", intensity=0.95, position=[0.2, 1.0, 0.35]),
-            p3.AmbientLight(color="white", intensity=0.15),
+            p3.HemisphereLight(
+                color=THEME.sky,
+                groundColor=THEME.ground,
+                intensity=THEME.hemisphere,
+                position=list(THEME.sky_position),
+            ),
+            p3.AmbientLight(color="white", intensity=THEME.ambient),
         ]
         position = camera_position()
         self.camera = p3.PerspectiveCamera(
@@ -139,6 +152,10 @@ class ShapeView:
     def set_frame(self, up):
         """Draw the shape in another view frame (a new ``up``): positions and normals are sent again,
         and the faceted mesh, points and marker follow; colours and cameras stay."""
+        frame = np.asarray(up) if not isinstance(up, str) else up
+        if type(frame) is type(self._frame) and np.array_equal(frame, self._frame):
+            return
+        self._frame = frame
         positions = unit_frame(self.shape.vertices, up)
         if np.array_equal(positions, self.positions):
             return
@@ -150,25 +167,30 @@ class ShapeView:
             attributes = self.faceted.geometry.attributes
             attributes["position"].array = np.ascontiguousarray(positions[f])
             attributes["normal"].array = np.ascontiguousarray(normals[f])
+        self._placed = False
         if self._points.size:
             self.set_points(self._points, self._point_rgb)
-        self.mark(self._marked)
+        self.mark(self._marked, moved=True)
 
-    def paint(self, paint, side):
-        """Show one side (``"source"`` or ``"target"``) of a :class:`~mapwidget.viz.display.Paint`:
-        per-face colours when the paint is faceted, per-vertex colours otherwise."""
-        rgb, per_face = paint.side_colors(side)
-        if per_face:
-            self.set_face_colors(rgb)
+    def show(self, pane):
+        """Draw one :class:`~mapwidget.viz.picture.Pane`: its frame, its colours (per face where it
+        has them), its marks and its picked vertex. Only what changed is sent."""
+        self.set_frame(pane.frame)
+        if pane.face_rgb is not None:
+            self.set_face_colors(pane.face_rgb)
         else:
-            self.set_colors(rgb)
+            self.set_colors(pane.vertex_rgb)
+        self.set_points(pane.marks, pane.mark_rgb)
+        self.mark(pane.picked)
 
     def set_colors(self, rgb):
-        """Replace the vertex colours, (n, 3) floats in [0, 1]; sent as uint8."""
+        """Replace the vertex colours, (n, 3) floats in [0, 1]; sent as uint8 (not sent when unchanged)."""
         rgb = np.asarray(rgb)
         if rgb.shape != (self.shape.n_vertices, 3):
             raise ValueError(f"colours must have shape ({self.shape.n_vertices}, 3), got {rgb.shape}")
-        self.colors.array = np.ascontiguousarray(np.rint(np.clip(rgb, 0.0, 1.0) * 255.0), dtype=np.uint8)
+        colours = _bytes(rgb)
+        if not np.array_equal(colours, self.colors.array):
+            self.colors.array = colours
         if self.faceted is not None:
             self.faceted.visible, self.mesh.visible = False, True
 
@@ -185,7 +207,7 @@ class ShapeView:
         n_faces = self.shape.faces.shape[0]
         if rgb.shape != (n_faces, 3):
             raise ValueError(f"face colours must have shape ({n_faces}, 3), got {rgb.shape}")
-        corners = np.ascontiguousarray(np.repeat(np.rint(np.clip(rgb, 0.0, 1.0) * 255.0), 3, axis=0), dtype=np.uint8)
+        corners = np.repeat(_bytes(rgb), 3, axis=0)
         if self.faceted is None:
             f = self.shape.faces.ravel()
             normals = vertex_normals(self.positions, self.shape.faces).astype(np.float32)
@@ -199,7 +221,7 @@ class ShapeView:
             )
             self.faceted = p3.Mesh(geometry=geometry, material=self.mesh.material, visible=False)
             self.scene.children = (*self.scene.children, self.faceted)
-        else:
+        elif not np.array_equal(corners, self.face_colors.array):
             self.face_colors.array = corners
         self.faceted.visible, self.mesh.visible = True, False
 
@@ -210,25 +232,27 @@ class ShapeView:
         return p3.BufferGeometry(
             attributes={
                 "position": p3.BufferAttribute(array=np.asarray(positions, dtype=np.float32), normalized=False),
-                "color": p3.BufferAttribute(
-                    array=np.ascontiguousarray(np.rint(np.clip(rgb, 0.0, 1.0) * 255.0), dtype=np.uint8),
-                    normalized=True,
-                ),
+                "color": p3.BufferAttribute(array=_bytes(rgb), normalized=True),
             }
         )
 
     def set_points(self, vertices, rgb):
         """Show points at ``vertices`` (int array) in colours ``rgb`` ((n, 3) in [0, 1]); none hides them."""
         vertices = np.asarray(vertices, dtype=np.int64).ravel()
-        self._points, self._point_rgb = vertices, np.asarray(rgb).reshape(-1, 3)
+        rgb = np.asarray(rgb).reshape(-1, 3)
+        if np.array_equal(vertices, self._points) and np.array_equal(rgb, self._point_rgb) and self._placed:
+            return
+        self._points, self._point_rgb, self._placed = vertices, rgb, True
         if vertices.size == 0:
             self.points.visible = False
             return
         self.points.geometry = self._point_geometry(self.positions[vertices], np.asarray(rgb).reshape(-1, 3))
         self.points.visible = True
 
-    def mark(self, vertex):
+    def mark(self, vertex, moved=False):
         """Show the marker at a vertex (None hides it)."""
+        if vertex == self._marked and not moved:
+            return
         self._marked = vertex
         if vertex is None:
             self.marker.visible = False
@@ -241,3 +265,34 @@ class ShapeView:
         corners = self.shape.faces[int(face)]
         d = np.linalg.norm(self.positions[corners] - np.asarray(point, dtype=np.float32), axis=1)
         return int(corners[np.argmin(d)])
+
+
+class PictureScene:
+    """The pythreejs views of pictures: one :class:`ShapeView` per pane (made on first use, by
+    pane id, role and shape), each showing its pane; what a new picture changes is all that is sent.
+
+    Parameters
+    ----------
+    width, height : int
+        Size of each canvas.
+    """
+
+    def __init__(self, width: int = 400, height: int = 360):
+        self.size = (width, height)
+        self.views: dict[tuple[str, str, int], ShapeView] = {}
+
+    def view(self, pane) -> ShapeView:
+        """The view of ``pane`` (a :class:`~mapwidget.viz.picture.Pane`), made the first time."""
+        key = (pane.id, pane.role, id(pane.shape))
+        if key not in self.views:
+            self.views[key] = ShapeView(pane.shape, *self.size, pickable=pane.pickable, up=pane.frame)
+        return self.views[key]
+
+    def show(self, picture) -> list[ShapeView]:
+        """Draw every pane of ``picture``; the views, in the picture's pane order."""
+        shown = []
+        for pane in picture.panes:
+            view = self.view(pane)
+            view.show(pane)
+            shown.append(view)
+        return shown

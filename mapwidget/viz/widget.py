@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import html
 import io
+import re
 import traceback
+from collections.abc import Callable
 from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
@@ -22,13 +24,28 @@ import ipywidgets as w
 import numpy as np
 
 from ..axes import UP_CHOICES
+from .colors import hex_colour
 from .deps import require
-from .display import PATTERN_RANGE
-from .html import iframe
+from .html import document, iframe, write_page
+from .mpl import figure
+from .paints import PATTERN_RANGE
+from .picture import Bar, Pane, Picture
 from .plot import colorbar_png
 from .rendering import renderers
+from .theme import THEME
 
-__all__ = ["Inspector", "ColorBar", "CMAPS", "plot_layout", "pattern_slider", "up_menu", "note_html"]
+__all__ = [
+    "Inspector",
+    "ColorBar",
+    "CMAPS",
+    "plot_layout",
+    "pattern_slider",
+    "up_menu",
+    "typeset",
+    "notes_html",
+    "readout_html",
+    "heading_html",
+]
 
 #: Colour maps offered by the "colours" menus (any matplotlib name can be set).
 CMAPS = ("RdBu_r", "coolwarm", "viridis", "magma", "PiYG")
@@ -44,7 +61,7 @@ def plot_layout():
 
 
 def pattern_slider(value):
-    """The "check size" slider of a texture view (:data:`mapwidget.viz.display.PATTERN_RANGE`).
+    """The "check size" slider of a texture view (:data:`mapwidget.viz.paints.PATTERN_RANGE`).
 
     On a log scale: the checks read from fine (a few per limb) to coarse (a few per shape).
     """
@@ -66,10 +83,32 @@ def up_menu(value):
     return w.Dropdown(options=options, value=value if isinstance(value, str) else "custom", description="up")
 
 
-def note_html(frames) -> str:
-    """What the pictures say about the frames (:attr:`mapwidget.viz.camera.PairViews.notes`), one line each."""
-    lines = "".join(f"<div>{html.escape(n)}</div>" for n in frames.notes)
-    return f"<div style='color:#b00020;font-size:12px'>{lines}</div>" if lines else ""
+def typeset(text: str) -> str:
+    """A picture's plain text as HTML: escaped, and ``w12``, ``s3``, ``U2`` and ``C_i`` with subscripts."""
+    text = re.sub(r"\b([wsU])(\d+)(?![\d.])", r"\1<sub>\2</sub>", html.escape(text))
+    return re.sub(r"\b([A-Z])_([a-z0-9]+)\b", r"\1<sub>\2</sub>", text)
+
+
+def notes_html(notes) -> str:
+    """What a picture says about its frames (:attr:`mapwidget.viz.picture.Picture.notes`), one line each."""
+    lines = "".join(f"<div>{html.escape(n)}</div>" for n in notes)
+    return f"<div style='color:{THEME.note};font-size:12px'>{lines}</div>" if lines else ""
+
+
+def readout_html(legend, readout, hint: str = "") -> str:
+    """A picture's legend (each line after a square in its colour) and readout, one line each."""
+    rows = [f"<span style='color:{hex_colour(rgb)}'>&#9632;</span> {typeset(text)}" for text, rgb in legend]
+    rows += [typeset(line) for line in readout]
+    if hint:
+        rows.append(f"<i>{html.escape(hint)}</i>")
+    return "<br>".join(rows)
+
+
+def heading_html(pane: Pane) -> str:
+    """A pane's heading over its canvas: its role, the shape's name and what it shows."""
+    name = f": {html.escape(pane.shape.name)}" if pane.shape.name else ""
+    label = f" — {typeset(pane.label)}" if pane.label else ""
+    return f"<b>{html.escape(pane.role)}</b>{name}{label}"
 
 
 class ColorBar(w.HBox):
@@ -97,6 +136,15 @@ class ColorBar(w.HBox):
         self.image.layout.visibility = "hidden"
         self.low.value = self.high.value = ""
         self.label.value = label
+
+    def show_bar(self, bar: Bar):
+        """Show a picture's :class:`~mapwidget.viz.picture.Bar`: its scale, or its label alone."""
+        label = typeset(bar.label)
+        if bar.scaled:
+            assert bar.range is not None
+            self.show(bar.cmap, *bar.range, label)
+        else:
+            self.hide(label)
 
 
 class Inspector:
@@ -140,7 +188,7 @@ class Inspector:
 
     def _show_error(self, exc):
         detail = html.escape("".join(traceback.format_exception_only(type(exc), exc)).strip())
-        self.status.value = f"<div style='color:#b00020'><b>error:</b> {detail}</div>"
+        self.status.value = f"<div style='color:{THEME.note}'><b>error:</b> {detail}</div>"
 
     # -- controls as views of traits ----------------------------------------------------
     @contextmanager
@@ -228,13 +276,39 @@ class Inspector:
     #: Height of the inline page of the "html" renderer, in pixels.
     page_height = 720
 
-    def page(self) -> str:
-        """The inspector as one self-contained HTML page (each inspector builds its own)."""
-        raise NotImplementedError
+    if TYPE_CHECKING:  # what each inspector's model provides: picture(view=None, ...) and menu(n_functions=...)
+        picture: Callable[..., Picture]
+        menu: Callable[..., list[dict]]
 
-    def _snapshot_figure(self):
-        """The current view as a matplotlib figure (each inspector draws its own)."""
-        raise NotImplementedError
+        def page_title(self) -> str: ...
+
+    def page(self, n_functions: int | None = None) -> str:
+        """The inspector as one self-contained, offline HTML page: the pictures of its menu
+        (:meth:`menu`, with ``n_functions`` from each end where given), starting at the one shown now."""
+        menu = self.menu() if n_functions is None else self.menu(n_functions)
+        pictures = [self.picture(**entry) for entry in menu]
+        current = self.picture()
+        keys = [(p.view, p.title) for p in pictures]
+        if (current.view, current.title) in keys:
+            start = keys.index((current.view, current.title))
+        else:
+            pictures.append(current)
+            start = len(pictures) - 1
+        return document(self.page_title(), pictures, start=start)
+
+    def save_html(self, path, n_functions: int | None = None):
+        """Write :meth:`page` to one self-contained, offline HTML file (its folder must exist)."""
+        write_page(self.page(n_functions), path)
+
+    def _snapshot_figure(self, **kwargs):
+        """The current picture as a matplotlib figure (:func:`mapwidget.viz.mpl.figure`)."""
+        return figure(self.picture(), **kwargs)
+
+    def save_png(self, path, dpi: int = 110, **kwargs):
+        """The current picture as a static figure in a PNG file (``kwargs``: :func:`mapwidget.viz.mpl.figure`'s)."""
+        fig = self._snapshot_figure(**kwargs)
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+        return fig
 
     def snapshot_png(self) -> bytes:
         """PNG bytes of the current view as a static figure."""
