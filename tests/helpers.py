@@ -114,7 +114,7 @@ def session_cache(tmp_path_factory):
     return (base.parent if worker and base.name == f"popen-{worker}" else base) / "cache"
 
 
-def start_jupyter(root, front_end, cache, progress=False, kernels=True):
+def start_jupyter(root, front_end, cache, progress=False, kernels=True, env=None, disabled=()):
     """A JupyterLab (``"lab"``) or Notebook 7 server on 127.0.0.1 serving ``root``, no token.
 
     Kernels run with progress bars off unless ``progress`` (bars as a user sees
@@ -123,7 +123,10 @@ def start_jupyter(root, front_end, cache, progress=False, kernels=True):
     checks later in the session find the bases the browser runs solved.
 
     ``kernels=False``: opening a notebook starts no kernel (the front ends'
-    ``notebook_starts_kernel``), as in a host without one.
+    ``notebook_starts_kernel``), as in a host without one. ``env``: more variables
+    for the server and its kernels (``VSCODE_PID``, as VS Code sets it).
+    ``disabled``: front-end extensions the page config turns off
+    (``"jupyter-threejs"``: a host that cannot load pythreejs' front end).
 
     Returns ``(process, base_url)`` once the server answers; fails the test with
     the end of its log if it does not start. Stop it with :func:`stop_jupyter`.
@@ -138,12 +141,21 @@ def start_jupyter(root, front_end, cache, progress=False, kernels=True):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
+    config = Path(root) / ".config"
+    if disabled:
+        import json
+
+        (config / "labconfig").mkdir(parents=True, exist_ok=True)
+        (config / "labconfig" / "page_config.json").write_text(
+            json.dumps({"disabledExtensions": {name: True for name in disabled}})
+        )
     env = dict(
         os.environ,
         MAPWIDGET_PROGRESS="on" if progress else "off",
         MAPWIDGET_CACHE=str(cache),
-        JUPYTER_CONFIG_DIR=str(Path(root) / ".config"),
+        JUPYTER_CONFIG_DIR=str(config),
         JUPYTER_RUNTIME_DIR=str(Path(root) / ".runtime"),
+        **(env or {}),
     )
     module = "jupyterlab" if front_end == "lab" else "notebook"
     cmd = [

@@ -47,9 +47,12 @@ def page_file(tmp_path_factory):
 def test_the_page_is_self_contained(page_file):
     path, analysis = page_file
     text = path.read_text()
-    assert "http://" not in text.replace("http://www.w3.org", "") and "https://" not in text.split("<script>")[0]
+    assert (
+        "http://" not in text.replace("http://www.w3.org", "")
+        and "https://" not in text.split('<script type="module">')[0]
+    )
     assert "<img" not in text.split("<script")[0]  # the name is data, not markup
-    assert text.count("<script") == 3 and "THREE" in text
+    assert text.count("<script") == 2 and "THREE" in text  # the data, and the viewer module (three.js inlined)
     # the vendored library ships with its licence
     vendor = Path(mw.viz.html.__file__).parent / "vendor"
     assert "MIT License" in (vendor / "LICENSE-three.txt").read_text()

@@ -52,10 +52,18 @@ def _page(bundle):
 def test_the_default_is_detected_and_a_choice_wins(host):
     assert mw.renderers.default == "widget"
     host.setenv("VSCODE_PID", "4242")  # VS Code sets it for the kernels it starts
-    assert mw.renderers.default == "html"
+    assert mw.renderers.default == "anywidget"
     host.delenv("VSCODE_PID")
     host.setitem(sys.modules, "google.colab", types.ModuleType("google.colab"))  # what Colab imports
-    assert mw.renderers.default == "html"
+    assert mw.renderers.default == "anywidget"
+    host.delitem(sys.modules, "google.colab")
+    running = types.ModuleType("marimo")
+    running.running_in_notebook = lambda: True  # a marimo notebook's kernel
+    host.setitem(sys.modules, "marimo", running)
+    assert mw.renderers.default == "anywidget"
+    running.running_in_notebook = lambda: False  # marimo imported in a plain kernel
+    assert mw.renderers.default == "widget"
+    host.setitem(sys.modules, "google.colab", types.ModuleType("google.colab"))
     host.setenv("MAPWIDGET_RENDERER", "png")
     assert mw.renderers.default == "png"  # the environment wins over the detection
     mw.renderers.default = "widget"
@@ -66,19 +74,20 @@ def test_the_default_is_detected_and_a_choice_wins(host):
 
 def test_an_unknown_renderer_is_refused_in_one_line(host):
     with pytest.raises(
-        ValueError, match=r"^mapwidget.renderers.default must be one of 'widget', 'html', 'png'; got 'wigdet'$"
+        ValueError,
+        match=r"^mapwidget.renderers.default must be one of 'widget', 'anywidget', 'html', 'png'; got 'wigdet'$",
     ):
         mw.renderers.default = "wigdet"
     assert mw.renderers.default == "widget"  # nothing changed
     host.setenv("MAPWIDGET_RENDERER", "browser")
     with pytest.raises(
         ValueError,
-        match=r"^the environment variable MAPWIDGET_RENDERER must be one of 'widget', 'html', 'png'; got 'browser'$",
+        match=r"^the environment variable MAPWIDGET_RENDERER must be one of 'widget', 'anywidget', 'html', 'png'; got 'browser'$",
     ):
         _ = mw.renderers.default
 
 
-def test_a_kernel_started_by_vs_code_detects_html(host):
+def test_a_kernel_started_by_vs_code_detects_the_live_view(host):
     from jupyter_client.manager import start_new_kernel
 
     km, kc = start_new_kernel(env={**os.environ, "VSCODE_PID": "4242", "MAPWIDGET_PROGRESS": "off"})
@@ -89,7 +98,7 @@ def test_a_kernel_started_by_vs_code_detects_html(host):
             output_hook=lambda m: out.append(m["content"].get("text", "")) if m["msg_type"] == "stream" else None,
             timeout=120,
         )
-        assert "".join(out).strip() == "html"
+        assert "".join(out).strip() == "anywidget"
     finally:
         kc.stop_channels()
         km.shutdown_kernel(now=True)
@@ -115,7 +124,7 @@ def test_html_gives_the_inspectors_page_in_its_state(host, demo):
     bundle = ins._repr_mimebundle_()
     assert WIDGET not in bundle and "image/png" in bundle and bundle["text/plain"] == repr(ins)
     text, data = _page(bundle)
-    assert "http://" not in text.split("<script>")[0] and "THREE" in text
+    assert "http://" not in text.split('<script type="module">')[0] and "THREE" in text
     labels = [p["title"] for p in data["pictures"]]
     start = data["pictures"][data["start"]]
     assert start["chart"]["selected"] == ins.selected_index == 2  # indicator 3 as set from Python
@@ -155,7 +164,7 @@ def test_what_inline_pages_weigh(host, demo):
     d, ins = demo
     mw.renderers.default = "html"
     sizes = [len(ins._repr_mimebundle_()["text/html"].encode()) for _ in range(5)]
-    three = (Path(module.__file__).parent / "vendor" / "three.min.js").stat().st_size
+    three = (Path(module.__file__).parent / "vendor" / "three.module.min.js").stat().st_size
     # the page is three.js plus the shapes and their colours: no more than three times the library
     assert all(s == sizes[0] for s in sizes) and three < sizes[0] < 3 * three, (sizes, three)
     print(f"\none inline page of the demo inspector: {sizes[0] / 1e6:.2f} MB; five: {sum(sizes) / 1e6:.2f} MB")

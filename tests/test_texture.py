@@ -87,7 +87,10 @@ def test_inspector_texture_view_paints_faces_and_goes_back():
     # the page carries the texture state with one colour per face
     data = json.loads(re.search(r'id="data">(.*?)</script>', ins.page(2)).group(1))
     texture = next(p for p in data["pictures"] if p["title"] == "texture")
-    assert len(base64.b64decode(texture["panes"][0]["face_colors"])) == 3 * d.source.faces.shape[0]
+    assert (
+        texture["panes"][0]["faceted"]
+        and len(base64.b64decode(texture["panes"][0]["colors"])) == 3 * d.source.faces.shape[0]
+    )
 
 
 def test_check_size_slider_is_bound_to_pattern_size():
@@ -132,7 +135,7 @@ def test_compare_inspector_texture_view_carries_the_checks_by_each_map():
     data = json.loads(re.search(r'id="data">(.*?)</script>', comp.page(2)).group(1))
     shown = next(p for p in data["pictures"] if p["title"] == "texture")
     assert data["start"] == data["pictures"].index(shown)  # the page opens on the view shown
-    assert len(base64.b64decode(shown["panes"][2]["face_colors"])) == 3 * d.source.faces.shape[0]  # source-1
+    assert len(base64.b64decode(shown["panes"][2]["colors"])) == 3 * d.source.faces.shape[0]  # source-1, per face
     comp.view = "score"
     assert all(not _faces_shown(sv) for sv in comp.source_views)
 

@@ -46,7 +46,7 @@ def test_the_wheel_holds_the_package_and_its_viewer_and_no_data(dist):
     names = zipfile.ZipFile(wheel).namelist()
     assert "mapwidget/__init__.py" in names and "mapwidget/py.typed" in names
     # the offline page's viewer and the vendored three.js with its licence
-    for shipped in ("mapwidget/viz/viewer.js", "mapwidget/viz/vendor/three.min.js"):
+    for shipped in ("mapwidget/viz/viewer.js", "mapwidget/viz/vendor/three.module.min.js"):
         assert shipped in names, shipped
     assert any(n.endswith("LICENSE-three.txt") for n in names) and any(n.endswith("/LICENSE") for n in names)
     assert not [n for n in names if not n.startswith(("mapwidget/", f"{DIST_NAME}-"))], "files outside the package"

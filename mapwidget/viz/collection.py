@@ -183,8 +183,11 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
     ):
         CollectionModel.__init__(self, sources, target, maps, k, cmap, up=up, **analysis_kwargs)
         c = self.collection
-        self.scene = PictureScene(width, height)
-        self.target_view = self.scene.view(self.picture().pane("target"))
+        # the 3D panes: pythreejs, or the live view where the renderer is "anywidget"
+        self.live_view = self._make_live_view(2, (width, height))
+        self.scene = PictureScene(width, height) if self.live_view is None else None
+        if self.scene is not None:
+            self.target_view = self.scene.view(self.picture().pane("target"))
         self.function_slider = w.IntSlider(value=1, min=1, max=c.k, description="function", continuous_update=False)
         names = [(f"{i}: {s.name or 'source'}", i) for i, s in enumerate(c.sources)]
         self.map_menu = w.Dropdown(options=[("most distorting", -1)] + names, value=-1, description="source")
@@ -199,28 +202,17 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         self.colorbar = ColorBar(width)
         self.readout = w.HTML()
         self.status = w.HTML()
-        self.children = [
-            self.note,
-            w.HBox([self.source_box, self.target_view.renderer]),
-            self.colorbar,
-            w.HBox(
-                [
-                    w.VBox(
-                        [
-                            self.view_buttons,
-                            self.function_slider,
-                            self.map_menu,
-                            self.cmap_menu,
-                            self.pattern_slider,
-                            self.up_menu,
-                            self.readout,
-                        ]
-                    ),
-                    self.bars,
-                ]
-            ),
-            self.status,
-        ]
+        controls = [self.view_buttons, self.function_slider, self.map_menu, self.cmap_menu, self.pattern_slider]
+        if self.scene is not None:
+            self.children = [
+                self.note,
+                w.HBox([self.source_box, self.target_view.renderer]),
+                self.colorbar,
+                w.HBox([w.VBox([*controls, self.up_menu, self.readout]), self.bars]),
+                self.status,
+            ]
+        else:  # the live view draws the notes, bar, readout and chart itself
+            self.children = [self.live_view, w.VBox([*controls, self.up_menu]), self.status]
         self._bind("function", self.function_slider)
         self._bind(
             "map_index",
@@ -241,8 +233,19 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
         )
 
     def source_view(self, i):
-        """The view of source ``i`` (made on first use)."""
+        """The pythreejs view of source ``i`` (made on first use)."""
+        assert self.scene is not None, "the live view draws every source (this inspector has no pythreejs views)"
         return self.scene.view(self.picture(map_index=i, function=self.function).pane("source"))
+
+    def controls(self) -> list[dict]:
+        """The controls the live view draws inside itself (marimo): the view, the function and the map shown."""
+        c = self.collection
+        maps = [[None, "most distorting"]] + [[i, f"{i}: {s.name or 'source'}"] for i, s in enumerate(c.sources)]
+        return [
+            {"name": "view", "label": "view", "options": [[v, v] for v in self.VIEWS], "value": self.view},
+            {"name": "function", "label": "function", "min": 1, "max": c.k, "value": self.function},
+            {"name": "map_index", "label": "source", "options": maps, "value": self.map_index},
+        ]
 
     def page_title(self) -> str:
         """The title of the inspector's offline page."""
@@ -251,6 +254,9 @@ class CollectionInspector(CollectionModel, Inspector, w.VBox):
 
     def _draw(self, names):
         picture = self.picture()
+        if self.scene is None:
+            self._draw_live(picture)
+            return
         source, target = self.scene.show(picture)
         self.target_view = target
         self.source_box.children = (source.renderer,)

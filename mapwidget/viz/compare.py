@@ -186,9 +186,11 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
 
     def __init__(self, source, target, maps, k=30, width=260, height=220, cmap=DEFAULT_CMAP, *, up=None):
         CompareModel.__init__(self, source, target, maps, k, cmap, up=up)
-        self.scene = PictureScene(width, height)
-        views = self.scene.show(self.picture())
-        #: Per map, the views of its source and its target.
+        # the 3D panes: pythreejs, or the live view where the renderer is "anywidget"
+        self.live_view = self._make_live_view(2 * len(self.names), (width, height))
+        self.scene = PictureScene(width, height) if self.live_view is None else None
+        views = [] if self.scene is None else self.scene.show(self.picture())
+        #: Per map, the views of its source and its target (pythreejs).
         self.source_views, self.target_views = views[0::2], views[1::2]
         self.view_buttons = w.ToggleButtons(options=list(self.VIEWS), description="view")
         self.index_slider = w.IntSlider(value=1, min=1, max=k, description="indicator", continuous_update=False)
@@ -205,9 +207,10 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
                 self.names, self.notes, self.source_views, self.target_views, self.readouts
             )
         ]
+        # the live view draws the columns, notes, readouts and bar itself
+        shown = [w.HBox(columns), self.colorbar] if self.live_view is None else [self.live_view]
         self.children = [
-            w.HBox(columns),
-            self.colorbar,
+            *shown,
             w.HBox([self.view_buttons, self.end_buttons]),
             self.index_slider,
             self.pattern_slider,
@@ -229,8 +232,24 @@ class CompareInspector(CompareModel, Inspector, w.VBox):
         first = self.diagnoses[0]
         return f"{len(self.names)} maps of {first.source.name or 'source'} -> {first.target.name or 'target'}"
 
+    def controls(self) -> list[dict]:
+        """The controls the live view draws inside itself (marimo): the view, the end and the indicator."""
+        return [
+            {"name": "view", "label": "view", "options": [[v, v] for v in self.VIEWS], "value": self.view},
+            {
+                "name": "end",
+                "label": "end",
+                "options": [["stretch", "stretch"], ["shrink", "shrink"]],
+                "value": self.end,
+            },
+            {"name": "index", "label": "indicator", "min": 1, "max": self.k, "value": self.index},
+        ]
+
     def _draw(self, names):
         picture = self.picture()
+        if self.scene is None:
+            self._draw_live(picture)
+            return
         self.scene.show(picture)
         self.colorbar.show_bar(picture.bar)
         for column, note, readout in zip(picture.columns, self.notes, self.readouts):

@@ -1,8 +1,8 @@
 """The offline page: a list of :class:`~mapwidget.viz.picture.Picture` s in WebGL, ``save_html`` and the ``"html"`` renderer.
 
-three.js (r160, MIT, vendored from the npm package ``three`` with its licence
-in ``vendor/``) and the viewer (``viewer.js``, beside this module) are
-inlined, the data are embedded as base64 typed arrays, and nothing is
+The page's script is the viewer module (:func:`mapwidget.viz.viewer.module`:
+``viewer.js`` with the vendored three.js r160 inlined, the same module the live
+widget runs), the data are embedded as base64 typed arrays, and nothing is
 fetched: a page works from ``file://`` without a network, and inline in a
 notebook output (an ``<iframe srcdoc>``, :func:`iframe`). Names from files are
 set as text (``textContent``), never parsed as markup.
@@ -22,162 +22,57 @@ import html
 import json
 import os
 from collections.abc import Sequence
-from importlib import resources
 from typing import Any
 
 import numpy as np
 
 from ..analysis import MapAnalysis
-from ..geometry import vertex_normals
-from .camera import FOV, VIEW, camera_position, unit_frame
-from .colors import DEFAULT_CMAP, hex_colour
-from .deps import require
+from .colors import DEFAULT_CMAP
 from .display import DEFAULT_FUNCTIONS, VIEWS, Selection, Subject, menu_positions
 from .paints import frames_of, indicator_position, needs_shapes
-from .picture import Chart, Pane, Picture
-from .theme import THEME
+from .picture import Picture
+from .viewer import Shapes, lut, module, picture_json, setup_json, shape_json
 
 __all__ = ["save_html", "page", "document", "page_data", "write_page", "iframe", "pair_title"]
 
-_THREE_WARNING = 'console.warn(\'Scripts "build/three.js" and "build/three.min.js" are deprecated'
+
+def _b64(array: np.ndarray) -> str:
+    return base64.b64encode(np.ascontiguousarray(array).tobytes()).decode("ascii")
 
 
-def _b64(array, dtype):
-    return base64.b64encode(np.ascontiguousarray(array, dtype=dtype).tobytes()).decode("ascii")
+def page_data(title: str, pictures: Sequence[Picture], *, start: int = 0) -> dict:
+    """The JSON data of a page of ``pictures`` (what ``viewer.js``'s ``mountPage`` draws).
 
-
-def _bytes(rgb):
-    return _b64(np.rint(np.clip(rgb, 0, 1) * 255), "u1")
-
-
-def _viewer_js():
-    return (resources.files("mapwidget.viz") / "viewer.js").read_text(encoding="utf-8")
-
-
-def _three_js():
-    code = (resources.files("mapwidget.viz") / "vendor" / "three.min.js").read_text(encoding="utf-8")
-    # r160's classic build announces its own deprecation on the console; the page should be quiet
-    if code.startswith(_THREE_WARNING):
-        code = "void 0" + code[code.index("),") + 1 :]
-    return code
-
-
-def _chart(chart: Chart | None):
-    if chart is None:
-        return None
-    return {
-        "kind": chart.kind,
-        "values": [float(x) for x in chart.values],
-        "selected": None if chart.selected is None else int(chart.selected),
-        "title": chart.title,
-        "xlabel": chart.xlabel,
-        "ylabel": chart.ylabel,
-    }
-
-
-def page_data(title: str, pictures: Sequence[Picture], *, start: int = 0, canvas=None) -> dict:
-    """The JSON data of a page of ``pictures`` (what ``viewer.js`` draws).
-
-    Each shape is written once per view frame (``shapes``, by id: the id of the
-    first pane that shows it); each picture names, per pane, the shape it
-    shows and carries its colours, labels, marks, bar, notes, readout and chart.
+    Each shape is written once per pane and view frame (``shapes``, by id: the
+    id of the first pane that shows it); each picture names, per pane, the
+    shape it shows and carries its colours, labels, marks, bar, notes,
+    readout, legend and chart (:func:`mapwidget.viz.viewer.picture_json`).
     """
     if not pictures:
         raise ValueError("a page needs at least one picture")
-    shapes: dict[tuple, dict] = {}
-
-    def shape_of(pane: Pane) -> str:
-        # one canvas per pane and shape: side-by-side maps show one shape in several colours
-        key = (pane.id, id(pane.shape), np.asarray(pane.frame, dtype=np.float64).tobytes())
-        if key not in shapes:
-            used = {s["id"] for s in shapes.values()}
-            sid = pane.id if pane.id not in used else f"{pane.id}~{len(shapes)}"
-            positions = unit_frame(pane.shape.vertices, pane.frame)
-            shapes[key] = {
-                "id": sid,
-                "name": pane.shape.name or "",
-                "n": int(pane.shape.n_vertices),
-                "positions": _b64(positions, "<f4"),
-                "normals": _b64(vertex_normals(positions, pane.shape.faces), "<f4"),
-                "index": _b64(pane.shape.faces.ravel(), "<u4"),
-            }
-        return shapes[key]["id"]
-
-    colormaps = require("matplotlib", "an HTML page").colormaps
-    cmaps = sorted({p.bar.cmap for p in pictures if p.bar.cmap is not None and p.bar.scaled})
-    out = []
+    shapes, written = Shapes(), {}
     for pic in pictures:
-        panes = []
         for pane in pic.panes:
-            entry: dict[str, Any] = {
-                "shape": shape_of(pane),
-                "title": pane.title,
-                "label": pane.label,
-                "marks": [int(x) for x in pane.marks],
-                "mark_colors": [hex_colour(c) for c in pane.mark_rgb],
-                "picked": pane.picked,
-            }
-            if pane.face_rgb is not None:
-                entry["face_colors"] = _bytes(pane.face_rgb)
-            else:
-                entry["colors"] = _bytes(pane.vertex_rgb)
-            panes.append(entry)
-        index = {pane.id: i for i, pane in enumerate(pic.panes)}
-        out.append(
-            {
-                "title": pic.title,
-                "group": pic.group,
-                "view": pic.view,
-                "panes": panes,
-                "bar": {
-                    "label": pic.bar.label,
-                    **(
-                        {"cmap": pic.bar.cmap, "lo": float(pic.bar.range[0]), "hi": float(pic.bar.range[1])}
-                        if pic.bar.scaled and pic.bar.range is not None
-                        else {}
-                    ),
-                },  # fmt: skip
-                "notes": list(pic.notes),
-                "readout": list(pic.readout),
-                "legend": [[text, hex_colour(rgb)] for text, rgb in pic.legend],
-                "chart": _chart(pic.chart),
-                "columns": [
-                    {
-                        "name": c.name,
-                        "panes": [index[p] for p in c.panes],
-                        "notes": list(c.notes),
-                        "readout": list(c.readout),
-                        "legend": [[text, hex_colour(rgb)] for text, rgb in c.legend],
-                    }
-                    for c in pic.columns
-                ],
-            }
-        )
-    many = max(len(p.panes) for p in pictures) > 2
+            sid = shapes.id(pane)
+            if sid not in written:
+                written[sid] = shape_json(pane, sid, _b64)
+    cmaps = sorted({p.bar.cmap for p in pictures if p.bar.cmap is not None and p.bar.scaled})
     return {
         "title": title,
-        "canvas": list(canvas or ((300, 270) if many else (420, 380))),
-        "shapes": list(shapes.values()),
-        "pictures": out,
+        **setup_json(max(len(p.panes) for p in pictures)),
+        "shapes": list(written.values()),
+        "pictures": [picture_json(pic, shapes.id, _b64) for pic in pictures],
         "start": int(start),
-        "luts": {c: _b64(np.rint(colormaps[c](np.linspace(0, 1, 256))[:, :3] * 255), "u1") for c in cmaps},
-        "camera": {"fov": FOV, "view": list(VIEW), "distance": float(np.linalg.norm(camera_position()))},
-        "theme": THEME.to_json(),
+        "luts": {c: _b64(lut(c)) for c in cmaps},
     }
 
 
-def document(title: str, pictures: Sequence[Picture], *, start: int = 0, canvas=None) -> str:
+def document(title: str, pictures: Sequence[Picture], *, start: int = 0) -> str:
     """The HTML text of one self-contained page of ``pictures`` (see the module docstring)."""
-    data = page_data(title, pictures, start=start, canvas=canvas)
+    data = page_data(title, pictures, start=start)
     # JSON inside <script>: "<" escaped so that no name can close the element
     payload = json.dumps(data).replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
-    return _TEMPLATE.format(
-        title=html.escape(title),
-        background=THEME.background,
-        three=_three_js(),
-        data=payload,
-        viewer=_viewer_js(),
-    )
+    return _TEMPLATE.format(title=html.escape(title), data=payload, viewer=module())
 
 
 def pair_title(source, target) -> str:
@@ -262,30 +157,13 @@ def iframe(text: str, height: int = 720) -> str:
 _TEMPLATE = """<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
 <style>
-body {{ font-family: sans-serif; margin: 12px; color: #222; }}
-h2 {{ font-size: 17px; margin: 4px 0 8px; }}
-.row {{ display: flex; gap: 10px; align-items: flex-start; flex-wrap: wrap; }}
-.column {{ display: flex; flex-direction: column; gap: 4px; }}
-.view canvas {{ background: {background}; display: block; cursor: grab; }}
-.label {{ font-size: 13px; margin: 4px 0; max-width: 420px; }}
-.notes {{ font-size: 12px; margin: 2px 0; }}
-.readout {{ font-size: 12px; margin: 6px 0; line-height: 1.4; }}
-#bar {{ display: flex; align-items: center; gap: 6px; font-size: 12px; margin: 8px 0; }}
-#controls {{ font-size: 13px; display: flex; gap: 16px; align-items: center; }}
+body {{ margin: 12px; }}
+h2 {{ font-family: sans-serif; font-size: 17px; margin: 4px 0 8px; color: #222; }}
 </style></head>
 <body>
-<h2 id="title"></h2>
-<div class="notes" id="notes"></div>
-<div class="row" id="panes"></div>
-<div id="bar"><span id="lo"></span><canvas id="colorbar" width="420" height="16"></canvas><span id="hi"></span>
-<span id="barlabel"></span></div>
-<div class="readout" id="readout"></div>
-<div id="controls">
-  <label>show <select id="which"></select></label>
-  <span>drag to turn the shapes together, wheel to zoom</span>
-</div>
-<script>{three}</script>
 <script type="application/json" id="data">{data}</script>
-<script>{viewer}</script>
+<script type="module">{viewer}
+mountPage(JSON.parse(document.getElementById("data").textContent));
+</script>
 </body></html>
 """

@@ -267,8 +267,11 @@ class MapInspector(MapModel, Inspector, w.VBox):
             solver=solver,
         )
         a = self.full
-        self.scene = PairScene(self, width, height)
-        self.source_view, self.target_view = self.scene.source_view, self.scene.target_view
+        # the 3D panes: pythreejs, or the live view where the renderer is "anywidget"
+        self.live_view = self._make_live_view(2, (width, height))
+        self.scene = PairScene(self, width, height) if self.live_view is None else None
+        if self.scene is not None:
+            self.source_view, self.target_view = self.scene.source_view, self.scene.target_view
         self.index_slider = w.IntSlider(
             value=self.index, min=1, max=self.analysis.k, description="indicator", continuous_update=False
         )
@@ -321,14 +324,18 @@ class MapInspector(MapModel, Inspector, w.VBox):
                 self.readout,
             ]
         )
-        self.children = [
-            titles,
-            self.note,
-            self.scene.widget,
-            self.colorbar,
-            w.HBox([controls, self.sv_image]),
-            self.status,
-        ]
+        if self.scene is not None:
+            self.children = [
+                titles,
+                self.note,
+                self.scene.widget,
+                self.colorbar,
+                w.HBox([controls, self.sv_image]),
+                self.status,
+            ]
+        else:  # the live view draws the headings, notes, bar, readout and chart itself
+            controls.children = controls.children[:-1]
+            self.children = [self.live_view, controls, self.status]
         for name, control in (
             ("index", self.index_slider),
             ("end", self.end_buttons),
@@ -382,6 +389,12 @@ class MapInspector(MapModel, Inspector, w.VBox):
             self._sync_control("index")
 
     def _draw(self, names):
+        if self.scene is None:
+            assert self.live_view is not None
+            self.live_view.linked, self.live_view.wireframe = self.linked, self.wireframe
+            if names - LIVE:
+                self._draw_live(self.picture())
+            return
         if "linked" in names:
             self.scene.link()
         if "wireframe" in names:
@@ -400,6 +413,19 @@ class MapInspector(MapModel, Inspector, w.VBox):
             png = self.chart.render(picture.chart)
             if png is not getattr(self, "_chart_png", None):  # the same bytes: the chart did not change
                 self.sv_image.value = self._chart_png = png
+
+    def controls(self) -> list[dict]:
+        """The controls the live view draws inside itself (marimo): the view, the end and the indicator."""
+        return [
+            {"name": "view", "label": "view", "options": [[v, v] for v in self.views], "value": self.view},
+            {
+                "name": "end",
+                "label": "end",
+                "options": [["stretch", "stretch"], ["shrink", "shrink"]],
+                "value": self.end,
+            },
+            {"name": "index", "label": "indicator", "min": 1, "max": self.analysis.k, "value": self.index},
+        ]
 
     # -- output ------------------------------------------------------------------------
     def page_title(self) -> str:

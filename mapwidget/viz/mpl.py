@@ -345,10 +345,10 @@ def draw_pane(ax, pane: Pane, *, elev=VIEW[0], azim=None, zoom=1.45, fontsize=10
 
 
 def _text_lines(picture: Picture) -> list[tuple[str, str]]:
-    """The bar label (where no bar is drawn), the legend and the readout: (text, colour) per line."""
+    """The bar label (where no bar is drawn), the readout and the legend: (text, colour) per line."""
     lines = [] if picture.bar.scaled or not picture.bar.label else [(picture.bar.label, "0.1")]
-    lines += [("■ " + text, hex_colour(rgb)) for text, rgb in picture.legend]
-    return lines + [(text, "0.25") for text in picture.readout]
+    lines += [(text, "0.25") for text in picture.readout]
+    return lines + [("■ " + text, hex_colour(rgb)) for text, rgb in picture.legend]
 
 
 def figure(
@@ -427,16 +427,16 @@ def _wrapped(lines, inches, fontsize):
 
 
 def _columns_figure(plt, picture, elev, azim, azims, zoom, figsize):
-    """Side-by-side maps: a column per map (its source above its target, its notes, legend and
-    readout under it), one bar for all under the columns."""
+    """Side-by-side maps: a column per map (its source above its target, its notes, readout and
+    legend under it), one bar for all under the columns."""
     columns = picture.columns
     ncols, rows = len(columns), max(len(c.panes) for c in columns)
     width = 3.2
     texts = [
         _wrapped(
             [(n, THEME.note) for n in c.notes]
-            + [("■ " + t, hex_colour(rgb)) for t, rgb in c.legend]
-            + [(t, "0.25") for t in c.readout],
+            + [(t, "0.25") for t in c.readout]
+            + [("■ " + t, hex_colour(rgb)) for t, rgb in c.legend],
             width,
             7,
         )

@@ -5,24 +5,32 @@ In the style of ``plotly.io.renderers`` and altair's ``alt.renderers``:
 >>> import mapwidget as mw
 >>> mw.renderers.default = "html"   # doctest: +SKIP
 
-=========== ======================================================================
-renderer    what a displayed inspector puts in its output
-=========== ======================================================================
-``widget``  the pythreejs ipywidget (JupyterLab, Notebook 7), and a PNG of its view
-            beside it for hosts without a kernel (GitHub, nbviewer)
-``html``    one self-contained page in an ``<iframe srcdoc>`` (``text/html``): both
-            shapes in WebGL, a menu over the inspector's views, linked orbit
-            cameras, nothing fetched; and the PNG beside it. For hosts that cannot
-            load pythreejs' front end (VS Code, Colab)
-``png``     the picture only (``image/png``)
-=========== ======================================================================
+============= ====================================================================
+renderer      what a displayed inspector puts in its output
+============= ====================================================================
+``widget``    the ipywidget with its 3D panes in pythreejs (JupyterLab, Notebook 7),
+              and a PNG of its view beside it for hosts without a kernel (GitHub,
+              nbviewer)
+``anywidget`` the same ipywidget with its 3D panes in the live view
+              (:class:`mapwidget.viz.live.LiveView`, an anywidget: the offline
+              page's viewer, live), and the PNG. For hosts that fetch front ends by
+              name and cannot load pythreejs' (VS Code, Colab, JupyterLite), and
+              marimo, where the inspector shows the live view with controls inside it
+``html``      one self-contained page in an ``<iframe srcdoc>`` (``text/html``): the
+              shapes in WebGL, a menu over the inspector's views, linked orbit
+              cameras, nothing fetched, no kernel needed; and the PNG beside it. For
+              hosts with no widget manager (nbconvert, a static site)
+``png``       the picture only (``image/png``)
+============= ====================================================================
 
 Which one: what was set (``mw.renderers.default = ...``) wins; else the
 environment variable ``MAPWIDGET_RENDERER``; else it is detected:
-``"html"`` in VS Code (the kernel's environment has ``VSCODE_PID``, which VS Code
-sets for the kernels it starts) and in Colab (``google.colab`` is imported),
-``"widget"`` everywhere else. A name that is not a renderer is refused in one
-line that lists the allowed names.
+``"anywidget"`` in VS Code (the kernel's environment has ``VSCODE_PID``, which VS
+Code sets for the kernels it starts), in Colab (``google.colab`` is imported) and
+in marimo (a marimo notebook is running), ``"widget"`` everywhere else. The
+renderer when an inspector is made decides how it draws its 3D panes; the one
+when it is displayed, what its output holds. A name that is not a renderer is
+refused in one line that lists the allowed names.
 """
 
 from __future__ import annotations
@@ -30,11 +38,12 @@ from __future__ import annotations
 import os
 import sys
 
-__all__ = ["RENDERERS", "Renderers", "renderers", "detected"]
+__all__ = ["RENDERERS", "Renderers", "renderers", "detected", "in_marimo"]
 
 #: The renderers and what each shows.
 RENDERERS = {
-    "widget": "the live pythreejs widget, with a PNG of its view beside it",
+    "widget": "the live widget, its 3D panes in pythreejs, with a PNG of its view beside it",
+    "anywidget": "the live widget, its 3D panes in the live view (an anywidget), with the PNG",
     "html": "one self-contained page in an iframe (WebGL, a menu over the views), with the PNG beside it",
     "png": "the picture only",
 }
@@ -47,10 +56,21 @@ def _checked(name: object, where: str) -> str:
     return str(name)
 
 
+def in_marimo() -> bool:
+    """True inside a running marimo notebook (``marimo.running_in_notebook()``)."""
+    marimo = sys.modules.get("marimo")
+    if marimo is None:
+        return False
+    try:
+        return bool(marimo.running_in_notebook())
+    except Exception:  # an old or partial marimo: not a notebook of its
+        return False
+
+
 def detected() -> str:
-    """The renderer of this host: ``"html"`` in VS Code and Colab, ``"widget"`` elsewhere."""
-    if "VSCODE_PID" in os.environ or "google.colab" in sys.modules:
-        return "html"
+    """The renderer of this host: ``"anywidget"`` in VS Code, Colab and marimo, ``"widget"`` elsewhere."""
+    if "VSCODE_PID" in os.environ or "google.colab" in sys.modules or in_marimo():
+        return "anywidget"
     return "widget"
 
 
@@ -85,7 +105,7 @@ class Renderers:
             default = self.default
         except ValueError as exc:
             return f"Renderers: {exc}"
-        rows = [f"  {'*' if n == default else ' '} {n:7s} {text}" for n, text in RENDERERS.items()]
+        rows = [f"  {'*' if n == default else ' '} {n:9s} {text}" for n, text in RENDERERS.items()]
         return f"Renderers (default {default!r}, {why}):\n" + "\n".join(rows)
 
 

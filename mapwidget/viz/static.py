@@ -462,7 +462,7 @@ def plot_diagnosis(
     panes = [score.pane("source"), *regions.panes]
     n_panels = 3 + (t_true is not None)
     fig = plt.figure(figsize=(3.4 * n_panels, 4.4))
-    lines = [(text, rgb) for text, rgb in regions.legend[:shown]] + [(t, None) for t in regions.readout]
+    lines = [(t, None) for t in regions.readout] + [(text, rgb) for text, rgb in regions.legend[:shown]]
     fig.subplots_adjust(left=0, right=1, top=0.86, bottom=0.13 + 0.03 * len(lines), wspace=0.02)
     axes = []
     for i, (pane, side) in enumerate(zip(panes, (source_azim, source_azim, target_azim))):

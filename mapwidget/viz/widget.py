@@ -27,6 +27,7 @@ from ..axes import UP_CHOICES
 from .colors import hex_colour
 from .deps import require
 from .html import document, iframe, write_page
+from .live import LiveView
 from .mpl import figure
 from .paints import PATTERN_RANGE
 from .picture import Bar, Pane, Picture
@@ -96,9 +97,9 @@ def notes_html(notes) -> str:
 
 
 def readout_html(legend, readout, hint: str = "") -> str:
-    """A picture's legend (each line after a square in its colour) and readout, one line each."""
-    rows = [f"<span style='color:{hex_colour(rgb)}'>&#9632;</span> {typeset(text)}" for text, rgb in legend]
-    rows += [typeset(line) for line in readout]
+    """A picture's readout and legend (each line after a square in its colour), one line each."""
+    rows = [typeset(line) for line in readout]
+    rows += [f"<span style='color:{hex_colour(rgb)}'>&#9632;</span> {typeset(text)}" for text, rgb in legend]
     if hint:
         rows.append(f"<i>{html.escape(hint)}</i>")
     return "<br>".join(rows)
@@ -258,15 +259,16 @@ class Inspector:
 
     # -- the picture ----------------------------------------------------------------------
     def _repr_mimebundle_(self, **kwargs):
-        # What the renderer (mapwidget.viz.rendering) asks for. "widget": the widget
-        # view for a live kernel, and beside it a PNG of the current state, which is
-        # what a notebook shows without a kernel (GitHub, nbviewer, a reload before
-        # re-running). "html": the inspector's page inline, no widget view (hosts
-        # that cannot load pythreejs would show an error box for it). Made here, at
+        # What the renderer (mapwidget.viz.rendering) asks for. "widget" and "anywidget":
+        # the widget view for a live kernel, and beside it a PNG of the current state,
+        # which is what a notebook shows without a kernel (GitHub, nbviewer, a reload
+        # before re-running). "html": the inspector's page inline, no widget view (a
+        # host without a widget manager would show an error box for it). Made here, at
         # display time only.
         renderer = renderers.default
+        live = renderer in ("widget", "anywidget")
         # the ipywidgets view: super() is the widget class this is mixed into
-        bundle = dict(super()._repr_mimebundle_(**kwargs) or {}) if renderer == "widget" else {}  # type: ignore[misc]
+        bundle = dict(super()._repr_mimebundle_(**kwargs) or {}) if live else {}  # type: ignore[misc]
         if renderer == "html":
             bundle["text/html"] = iframe(self.page(), height=self.page_height)
         bundle["text/plain"] = repr(self)
@@ -275,6 +277,59 @@ class Inspector:
 
     #: Height of the inline page of the "html" renderer, in pixels.
     page_height = 720
+
+    def _display_(self):
+        """What marimo shows for an inspector that ends a cell: its live view, with the
+        controls inside it (marimo renders anywidgets, not ipywidgets' controls); its PNG
+        where the inspector draws through pythreejs."""
+        import marimo as mo
+
+        if self.live_view is None:
+            return mo.image(self.snapshot_png())
+        self._strip = True
+        self.live_view.strip = self.controls()
+        return mo.ui.anywidget(self.live_view)
+
+    # -- the live view (the "anywidget" renderer) ----------------------------------------
+    live_view: LiveView | None = None
+    _strip = False
+
+    def _make_live_view(self, panes: int, canvas: tuple[int, int]) -> LiveView | None:
+        """The live view of the 3D panes when the renderer is ``"anywidget"`` (else None: pythreejs)."""
+        if renderers.default != "anywidget":
+            return None
+        view = LiveView(panes, canvas)
+        view.observe(self._on_live_request, names="request")
+        view.observe(self._on_live_pick, names="picked")
+        return view
+
+    def _on_live_pick(self, change):
+        if change["new"] is not None and "selected_vertex" in self.STATE:
+            self._from_view("selected_vertex", int(change["new"]))
+
+    def _on_live_request(self, change):
+        request = change["new"] or {}
+        if request.get("name") in self.STATE:
+            self._from_view(request["name"], request.get("value"))
+
+    def _from_view(self, name, value):
+        """A value chosen in the live view: set like a control's (an error shows in the status line)."""
+        try:
+            setattr(self, name, value)
+        except Exception as exc:
+            self._show_error(exc)
+
+    def _draw_live(self, picture: Picture) -> None:
+        view = self.live_view
+        assert view is not None
+        with view.hold_sync():
+            view.show(picture)
+            if self._strip:
+                view.strip = self.controls()
+
+    def controls(self) -> list[dict]:
+        """The controls the live view draws inside itself (marimo): name, label, and options or a range."""
+        raise NotImplementedError
 
     if TYPE_CHECKING:  # what each inspector's model provides: picture(view=None, ...) and menu(n_functions=...)
         picture: Callable[..., Picture]
