@@ -378,6 +378,20 @@ def launch_chromium(playwright):
     )
 
 
+def page_colours(data, pane):
+    """The RGB colours (n, 3) uint8 a page pane carries: its bytes, through its colour map's table
+    where the pane names rows of one (``pane["cmap"]``, one byte a vertex)."""
+    import base64
+
+    import numpy as np
+
+    raw = np.frombuffer(base64.b64decode(pane["colors"]), dtype=np.uint8)
+    if "cmap" not in pane:
+        return raw.reshape(-1, 3)
+    table = np.frombuffer(base64.b64decode(data["luts"][pane["cmap"]]), dtype=np.uint8).reshape(-1, 3)
+    return table[raw]
+
+
 def png_array(png_bytes):
     """(h, w, 3) float array of a PNG (a screenshot)."""
     import io

@@ -1,6 +1,5 @@
 """The core object: Correspondence and what it keeps, SpectralSpec, the run settings, and one set of display rules."""
 
-import base64
 import json
 import re
 import sys
@@ -11,6 +10,8 @@ import pytest
 
 import mapwidget as mw
 from mapwidget import datasets
+
+from helpers import page_colours
 
 
 @pytest.fixture(scope="module")
@@ -253,11 +254,8 @@ def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypa
     ins = mw.MapInspector(a)
     comp = mw.CompareInspector(demo.source, demo.target, {"demo": demo.map, "again": demo.map}, k=20)
     page = mw.viz.html.page(a, n_functions=2)
-    states = {
-        pic["chart"]["selected"]: pic
-        for pic in json.loads(re.search(r'id="data">(.*?)</script>', page).group(1))["pictures"]
-        if pic["group"] == "indicators"
-    }
+    data = json.loads(re.search(r'id="data">(.*?)</script>', page).group(1))
+    states = {pic["chart"]["selected"]: pic for pic in data["pictures"] if pic["group"] == "indicators"}
     registered = {}
 
     class Mesh:
@@ -282,7 +280,7 @@ def test_every_view_paints_the_same_values_at_both_ends(demo, tmp_path, monkeypa
         comp.end, comp.index = end, 1
         # the page carries colours (RGB bytes): the same values through the same colour map and range
         for n, rgb in enumerate(rule.colors()):  # source, target
-            page_rgb = np.frombuffer(base64.b64decode(states[j]["panes"][n]["colors"]), dtype=np.uint8).reshape(-1, 3)
+            page_rgb = page_colours(data, states[j]["panes"][n])
             np.testing.assert_array_equal(page_rgb, np.rint(np.clip(rgb, 0, 1) * 255), err_msg=f"HTML page, {end}")
         ply = []
         for role in ("source", "target"):

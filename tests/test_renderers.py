@@ -17,6 +17,8 @@ import mapwidget as mw
 from mapwidget import datasets
 from mapwidget.viz import rendering as module
 
+from helpers import page_colours
+
 WIDGET = "application/vnd.jupyter.widget-view+json"
 NAME = "<img src=x onerror=alert(1)>"
 
@@ -132,8 +134,7 @@ def test_html_gives_the_inspectors_page_in_its_state(host, demo):
     assert [s["id"] for s in data["shapes"]] == ["source", "target"] and data["shapes"][0]["name"] == NAME
     np.testing.assert_allclose(start["chart"]["values"], ins.analysis.singular_values)
     # the page shows what the inspector paints: the colours of the current state are its colours
-    shown = np.frombuffer(__import__("base64").b64decode(start["panes"][0]["colors"]), np.uint8)
-    np.testing.assert_array_equal(shown.reshape(-1, 3), ins.source_view.colors.array)
+    np.testing.assert_array_equal(page_colours(data, start["panes"][0]), ins.source_view.colors.array)
     ins.view = "score"  # displayed again: the new state
     _, data = _page(ins._repr_mimebundle_())
     assert data["pictures"][data["start"]]["title"] == "score"

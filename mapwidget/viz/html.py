@@ -31,7 +31,7 @@ from .colors import DEFAULT_CMAP
 from .display import DEFAULT_FUNCTIONS, VIEWS, Selection, Subject, menu_positions
 from .paints import frames_of, indicator_position, needs_shapes
 from .picture import Picture
-from .viewer import Shapes, lut, module, picture_json, setup_json, shape_json
+from .viewer import Shapes, cmaps_of, lut, module, picture_json, setup_json, shape_json
 
 __all__ = ["save_html", "page", "document", "page_data", "write_page", "iframe", "pair_title"]
 
@@ -56,7 +56,7 @@ def page_data(title: str, pictures: Sequence[Picture], *, start: int = 0) -> dic
             sid = shapes.id(pane)
             if sid not in written:
                 written[sid] = shape_json(pane, sid, _b64)
-    cmaps = sorted({p.bar.cmap for p in pictures if p.bar.cmap is not None and p.bar.scaled})
+    cmaps = sorted(set().union(*(cmaps_of(p) for p in pictures)))
     return {
         "title": title,
         **setup_json(max(len(p.panes) for p in pictures)),

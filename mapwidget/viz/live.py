@@ -9,11 +9,12 @@ Colab and marimo. Its state is traits:
 ================ ==============================================================
 ``shapes``       the meshes in their view frames (float32 and uint32 binary
                  buffers), sent once, and again only when a frame changes
-``colors``       one uint8 buffer per pane (3 bytes a vertex, or a face): the
-                 only large data a change of indicator, view or colour map sends
+``colors``       one uint8 buffer per pane (a byte a vertex naming a row of its
+                 colour map's table, or 3 bytes a vertex or face): the only large
+                 data a change of indicator, view or colour map sends
 ``picture``      the rest of the picture as text: labels, bar, notes, readout,
                  legend, chart, marks
-``luts``         the colour maps of the bars (256 RGB rows each)
+``luts``         the colour maps' tables (RGB rows), each sent once
 ``orbit``        the linked cameras' pose (theta, phi, distance), both ways
 ``linked``       one camera for all panes, or one each
 ``wireframe``    the mesh edges over the surfaces
@@ -33,7 +34,7 @@ import numpy as np
 from traitlets import Bool, Bytes, Dict, Float, Int, List
 
 from .picture import Picture
-from .viewer import Shapes, lut, module, picture_json, setup_json, shape_json
+from .viewer import Shapes, cmaps_of, lut, module, picture_json, setup_json, shape_json
 
 __all__ = ["LiveView"]
 
@@ -81,14 +82,14 @@ class LiveView(anywidget.AnyWidget):
         data = picture_json(picture, shapes.id, _bytes)
         colours = [pane.pop("colors") for pane in data["panes"]]
         keys = tuple(Shapes.key(pane) for pane in picture.panes)
-        cmap = picture.bar.cmap if picture.bar.scaled else None
+        missing = sorted(cmaps_of(picture) - set(self.luts))
         with self.hold_sync():
             if keys != self._shown:
                 ids = [shapes.id(pane) for pane in picture.panes]
                 self.shapes = [shape_json(pane, sid, _bytes) for pane, sid in zip(picture.panes, ids)]
                 self._shown = keys
-            if cmap is not None and cmap not in self.luts:
-                self.luts = {**self.luts, cmap: _bytes(lut(cmap))}
+            if missing:
+                self.luts = {**self.luts, **{c: _bytes(lut(c)) for c in missing}}
             if len(colours) != len(self.colors) or any(a != b for a, b in zip(colours, self.colors)):
                 self.colors = colours
             self.picture = data

@@ -23,6 +23,21 @@ function typed(value, Type) {
   return new Type(bytes.slice().buffer);
 }
 
+// Multisampling, except where WebGL is drawn in software (SwiftShader, llvmpipe: headless browsers,
+// machines without a GPU), where it triples the time of a frame; read once, from a probe context.
+let multisample = null;
+function antialias() {
+  if (multisample === null) {
+    const gl = document.createElement("canvas").getContext("webgl");
+    const info = gl && gl.getExtension("WEBGL_debug_renderer_info");
+    const name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : "";
+    multisample = !/swiftshader|llvmpipe|software/i.test(name);
+    const lose = gl && gl.getExtension("WEBGL_lose_context");
+    if (lose) lose.loseContext();
+  }
+  return multisample;
+}
+
 function element(tag, className, parent) {
   const e = document.createElement(tag);
   if (className) e.className = className;
@@ -117,7 +132,7 @@ export function createViewer(root, setup, hooks = {}) {
     canvas.dataset.shape = shape.id;
     canvas.width = W; canvas.height = H;
     canvas.style.background = theme.background;
-    const renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true, preserveDrawingBuffer: true });
+    const renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: antialias(), preserveDrawingBuffer: true });
     renderer.outputColorSpace = THREE.LinearSRGBColorSpace;
     renderer.setClearColor(new THREE.Color(theme.background), 1);
     const scene = new THREE.Scene();
@@ -230,7 +245,16 @@ export function createViewer(root, setup, hooks = {}) {
   }
 
   function paint(v, pane) {
-    const rgb = typed(pane.colors, Uint8Array);
+    let rgb = typed(pane.colors, Uint8Array);
+    if (pane.cmap !== undefined) {
+      // a byte a vertex, each naming a row of the colour map's table
+      const lut = luts[pane.cmap], expanded = new Uint8Array(3 * rgb.length);
+      for (let i = 0; i < rgb.length; i++) {
+        const j = 3 * rgb[i];
+        expanded[3 * i] = lut[j]; expanded[3 * i + 1] = lut[j + 1]; expanded[3 * i + 2] = lut[j + 2];
+      }
+      rgb = expanded;
+    }
     if (pane.faceted) {
       // one colour per face: a copy of the mesh with corners of its own, made on first use
       if (!v.faceted) {
@@ -270,9 +294,9 @@ export function createViewer(root, setup, hooks = {}) {
     hi.textContent = scaled ? spec.hi.toPrecision(3) : "";
     barLabel.textContent = spec.label;
     if (!scaled) return;
-    const lut = luts[spec.cmap];
+    const lut = luts[spec.cmap], rows = lut.length / 3;
     for (let x = 0; x < colorbar.width; x++) {
-      const j = 3 * Math.round((255 * x) / (colorbar.width - 1));
+      const j = 3 * Math.round(((rows - 1) * x) / (colorbar.width - 1));
       g.fillStyle = "rgb(" + lut[j] + "," + lut[j + 1] + "," + lut[j + 2] + ")";
       g.fillRect(x, 0, 1, colorbar.height);
     }
@@ -331,15 +355,24 @@ export function createViewer(root, setup, hooks = {}) {
   }
   if (typeof ResizeObserver !== "undefined") new ResizeObserver(fitPanes).observe(root);
 
+  let layout = "";
   function show(pic) {
     picture = pic;
     shown = new Set(pic.panes.map((pane) => pane.shape));
-    row.replaceChildren();
     const boxes = pic.panes.map((pane) => {
       const v = views[pane.shape];
       paint(v, pane);
       return v.box;
     });
+    // the canvases stay in the page while the layout is the same (moving a WebGL canvas
+    // costs its compositing layer); the columns' text is written again
+    const next = JSON.stringify([pic.panes.map((p) => p.shape), pic.columns]);
+    if (next === layout && !pic.columns.length) {
+      redrawText(pic);
+      return;
+    }
+    layout = next;
+    row.replaceChildren();
     if (pic.columns.length) {
       for (const column of pic.columns) {
         const box = element("div", "mw-column", row);
@@ -354,6 +387,12 @@ export function createViewer(root, setup, hooks = {}) {
       for (const box of boxes) row.appendChild(box);
     }
     row.appendChild(chartBox);
+    // sizes are read only when the layout changes (a read forces the host page's layout)
+    fitPanes();
+    redrawText(pic);
+  }
+
+  function redrawText(pic) {
     notes.replaceChildren();
     writeLines(notes, pic.notes, theme.note);
     readout.replaceChildren();
@@ -361,7 +400,6 @@ export function createViewer(root, setup, hooks = {}) {
     writeLegend(readout, pic.legend);
     drawBar(pic.bar);
     drawChart(pic.chart);
-    fitPanes();
     renderAll();
   }
 
@@ -397,6 +435,7 @@ export function createViewer(root, setup, hooks = {}) {
     setShapes(shapes) {
       for (const id in views) dispose(views[id]);
       views = {};
+      layout = "";
       shapes.forEach(makeView);
       if (picture) show(picture);
     },
@@ -421,6 +460,7 @@ export function createViewer(root, setup, hooks = {}) {
       renderAll();
     },
     views: () => views,
+    render: renderAll,
     destroy() {
       for (const id in views) dispose(views[id]);
       views = {};
@@ -473,6 +513,7 @@ function render({ model, el }) {
       model.save_changes();
     },
   });
+  el.__mapwidget = viewer; // for scripts and benchmarks driving the page
   let queued = false;
   // a picture and its colours arrive together: draw once, after both
   function draw() {

@@ -26,11 +26,22 @@ import numpy as np
 
 from ..geometry import vertex_normals
 from .camera import FOV, VIEW, camera_position, unit_frame
-from .colors import hex_colour
+from .colors import DEFAULT_CMAP, hex_colour
 from .picture import Chart, Pane, Picture
 from .theme import THEME
 
-__all__ = ["module", "viewer_source", "picture_json", "shape_json", "setup_json", "colour_bytes", "Shapes"]
+__all__ = [
+    "module",
+    "viewer_source",
+    "picture_json",
+    "shape_json",
+    "setup_json",
+    "colour_bytes",
+    "colour_indices",
+    "lut",
+    "cmaps_of",
+    "Shapes",
+]
 
 #: ``export{a as B,c as D}`` at the end of three's ES module.
 _EXPORTS = re.compile(r"export\s*\{([^}]*)\}\s*;?\s*$")
@@ -61,6 +72,49 @@ def module() -> str:
 def colour_bytes(rgb) -> np.ndarray:
     """Colours in [0, 1] as the uint8 buffer the viewers draw (3 bytes per vertex or face)."""
     return np.ascontiguousarray(np.rint(np.clip(np.asarray(rgb), 0.0, 1.0) * 255.0), dtype=np.uint8)
+
+
+def _colormap(cmap: str):
+    from matplotlib import colormaps
+
+    return colormaps[cmap]
+
+
+def colour_indices(values, lo: float, hi: float, cmap: str) -> np.ndarray | None:
+    """Values as the rows of their colour map's table (one byte a vertex), as matplotlib picks them
+    (:func:`mapwidget.viz.colors.to_rgb`: ``x = (v - lo) / (hi - lo)`` clipped, row ``int(x N)``,
+    the last at 1); None for a table longer than 256 rows, which a byte cannot name."""
+    n = _colormap(cmap).N
+    if n > 256:
+        return None
+    x = np.clip((np.asarray(values, dtype=np.float64) - lo) / (hi - lo), 0.0, 1.0) * n
+    x[x == n] = n - 1
+    return np.ascontiguousarray(x.astype(np.int64), dtype=np.uint8)
+
+
+def lut(cmap: str) -> np.ndarray:
+    """A colour map's table, one RGB row of uint8 per entry (what an indexed pane is drawn with)."""
+    table = _colormap(cmap)
+    return colour_bytes(table(np.arange(table.N))[:, :3])
+
+
+def _pane_colours(pane: Pane) -> tuple[np.ndarray, dict]:
+    """A pane's colours as the viewer takes them: per face (RGB), indices into its colour map's
+    table (a third of the bytes), or per vertex (RGB)."""
+    if pane.face_rgb is not None:
+        return colour_bytes(pane.face_rgb), {"faceted": True}
+    if pane.rgb is None and pane.values is not None and pane.range is not None:
+        cmap = pane.cmap or DEFAULT_CMAP
+        indices = colour_indices(pane.values, *pane.range, cmap)
+        if indices is not None:
+            return indices, {"cmap": cmap}
+    return colour_bytes(pane.vertex_rgb), {}
+
+
+def cmaps_of(picture: Picture) -> set[str]:
+    """The colour maps a picture's bar and its indexed panes need."""
+    found = {picture.bar.cmap} if picture.bar.scaled and picture.bar.cmap else set()
+    return found | {c["cmap"] for c in (_pane_colours(p)[1] for p in picture.panes) if "cmap" in c}
 
 
 def _chart(chart: Chart | None) -> dict | None:
@@ -111,17 +165,18 @@ class Shapes:
 
 def picture_json(picture: Picture, shape_of: Callable[[Pane], str], encode: Callable[[np.ndarray], Any]) -> dict:
     """A picture as the viewer reads it: per pane the shape it shows (``shape_of``), its colours
-    (uint8, through ``encode``), labels and marks; the bar, notes, readout, legend, chart and columns."""
+    (uint8 RGB, or bytes naming rows of a colour map's table, through ``encode``), labels and marks; the bar, notes, readout, legend, chart and columns."""
     panes = []
     for pane in picture.panes:
-        faceted = pane.face_rgb is not None
+        colours, kind = _pane_colours(pane)
         panes.append(
             {
                 "shape": shape_of(pane),
                 "title": pane.title,
                 "label": pane.label,
-                "faceted": faceted,
-                "colors": encode(colour_bytes(pane.face_rgb if faceted else pane.vertex_rgb)),
+                "faceted": False,
+                **kind,
+                "colors": encode(colours),
                 "marks": [int(x) for x in pane.marks],
                 "mark_colors": [hex_colour(c) for c in pane.mark_rgb],
                 "picked": pane.picked,
@@ -153,13 +208,6 @@ def picture_json(picture: Picture, shape_of: Callable[[Pane], str], encode: Call
             for c in picture.columns
         ],
     }
-
-
-def lut(cmap: str) -> np.ndarray:
-    """A colour map as 256 RGB rows of uint8 (what the viewer draws its colour bar with)."""
-    from matplotlib import colormaps
-
-    return colour_bytes(colormaps[cmap](np.linspace(0, 1, 256))[:, :3])
 
 
 def setup_json(panes: int) -> dict:
