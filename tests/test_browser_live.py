@@ -68,7 +68,7 @@ def _ours(message) -> bool:
 
 
 @pytest.fixture(scope="module", params=["lab", "notebook"])
-def jupyter(request, tmp_path_factory):
+def server(request, tmp_path_factory):
     """A Jupyter server with one notebook that makes an inspector, and the page with it run."""
     require_chromium()
     import nbformat
@@ -127,8 +127,8 @@ def _drawn(shot):
     return (np.abs(shot - np.median(corners, axis=0)).sum(axis=2) > 30).mean()
 
 
-def test_both_shapes_draw_in_the_output_itself(jupyter):
-    front_end, page, out, errors, outside = jupyter
+def test_both_shapes_draw_in_the_output_itself(server):
+    front_end, page, out, errors, outside = server
     output = page.locator(".jp-OutputArea-output").filter(has=page.locator(CANVASES))
     assert output.count() == 1 and output.locator("iframe").count() == 0  # drawn in the output, not a page
     assert "anywidget" in page.locator(".jp-OutputArea-output").first.inner_text()  # the renderer in use
@@ -140,8 +140,8 @@ def test_both_shapes_draw_in_the_output_itself(jupyter):
     assert errors == [] and outside == [], (errors, outside)
 
 
-def test_a_trait_set_in_the_kernel_changes_both_canvases(jupyter):
-    _, page, out, errors, outside = jupyter
+def test_a_trait_set_in_the_kernel_changes_both_canvases(server):
+    _, page, out, errors, outside = server
     before = _shots(page, out, "before-index")
     page.evaluate(RUN_JS, "w.index = 3")
 
@@ -154,8 +154,8 @@ def test_a_trait_set_in_the_kernel_changes_both_canvases(jupyter):
     assert errors == [] and outside == [], (errors, outside)
 
 
-def test_a_double_click_on_the_source_sets_selected_vertex(jupyter):
-    _, page, out, errors, outside = jupyter
+def test_a_double_click_on_the_source_sets_selected_vertex(server):
+    _, page, out, errors, outside = server
     canvas = page.locator(CANVASES).first
     shot = _shots(page, out, "before-pick")[0]
     corners = np.array([shot[3, 3], shot[3, -4], shot[-4, 3], shot[-4, -4]])
