@@ -262,6 +262,8 @@ def _diagnose(args):
         + (f", {100 * d.reverse_orientation:.1f}% of the reverse map's" if d.reverse_orientation is not None else "")
         + f": {VERDICTS[d.verdict]}"
     )
+    if d.turned:
+        lines.append(f"TURNED: {d.swapped} swapped: the map lays the target half round (a half turn keeps orientation)")
     curve = None
     if truth is not None:
         t_true, mask = truth
@@ -294,7 +296,7 @@ def _diagnose(args):
     return 0
 
 
-#: summary.csv's columns: the rank and its tier (1 kept, 2 unclear, 3 mirrored: evaluation.RANKING) first.
+#: summary.csv's columns: the rank and its tier (1 kept, 2 unclear, 3 mirrored or turned: evaluation.RANKING) first.
 SUMMARY_FIELDS = ("line", "rank", "tier", "source", "target", "map", "status", "error", *ROW_FIELDS)
 
 
@@ -306,6 +308,32 @@ def _write_summary(path, rows):
         for row in rows:
             writer.writerow({k: ("" if row.get(k) is None else row[k]) for k in SUMMARY_FIELDS})
     os.replace(tmp, path)
+
+
+#: Rows of the ranking printed by ``mapwidget evaluate`` (all of them are in summary.csv).
+SHOWN_ROWS = 30
+
+
+def _row_name(row, folder):
+    """A row as a reader tells it from the others: its pair (source -> target) and its map file."""
+    stem = lambda path: os.path.splitext(os.path.basename(path))[0]  # noqa: E731
+    return f"{stem(row['source'])} -> {stem(row['target'])} ({os.path.relpath(row['map'], folder)})"
+
+
+def _row_numbers(row):
+    truth = "" if row["mean_error"] is None else f", true mean error {row['mean_error']:.4f} √area"
+    flags = [row["verdict"]] if row["verdict"] != "kept" else []
+    flags += [f"turned: {row['turned']} swapped"] if row.get("turned") else []
+    return f"median score {row['median_score']:.2f}{truth}" + (f" [{'; '.join(flags)}]" if flags else "")
+
+
+def _correlation_says(rho):
+    """What the sign and size of a rank correlation of the score with the true error mean."""
+    if abs(rho) < 0.1:
+        return "about 0, the score does not rank these maps by their true error"
+    if rho > 0:
+        return "positive, the maps the score calls worse are the worse ones (+1 would rank them as the truth does)"
+    return "negative, the score ranks these maps against their true error: do not rank them by it"
 
 
 def _evaluate(args):
@@ -338,16 +366,23 @@ def _evaluate(args):
     ranked = sorted((r for r in results if r["rank"] is not None), key=lambda r: r["rank"])
     print(f"{len(results) - len(failed)} of {len(results)} maps evaluated; {len(failed)} failed")
     print(
-        "ranked from the most trustworthy in tiers: orientation kept, then unclear, then mirrored; each by median score"
+        "ranked from the most trustworthy in tiers: orientation kept, then unclear, then mirrored or turned; "
+        "each by median score (no unit: about 1 on a typical real map, lower is better)"
     )
-    for r in ranked[:10]:
-        truth = "" if r["mean_error"] is None else f", true mean error {r['mean_error']:.4f}"
-        flag = "" if r["verdict"] == "kept" else f" [{r['verdict']}]"
-        print(f"  {r['rank']:2d}. {os.path.basename(r['map'])}: median score {r['median_score']:.2f}{truth}{flag}")
+    folder = os.path.dirname(os.path.abspath(args.pairs))
+    for r in ranked[:SHOWN_ROWS]:
+        print(f"  {r['rank']:2d}. {_row_name(r, folder)}: {_row_numbers(r)}")
+    if len(ranked) > SHOWN_ROWS:
+        print(f"  ... and {len(ranked) - SHOWN_ROWS} more: every row is in summary.csv")
+    with_truth = [r for r in ranked if r["mean_error"] is not None]
     rho, rho_kept = rank_correlation(results), rank_correlation(results, kept_only=True)
     if rho is not None:
-        kept = "" if rho_kept is None else f"; {rho_kept:.3f} over the maps whose orientation is kept"
-        print(f"rank correlation of the median score with the true mean error: {rho:.3f} over all maps{kept}")
+        print(
+            f"rank correlation (Spearman) of the median score with the true mean error: {rho:+.3f} over "
+            f"{len(with_truth)} maps with ground truth: {_correlation_says(rho)}"
+        )
+        if rho_kept is not None:
+            print(f"  {rho_kept:+.3f} over the maps of the first tier (orientation kept, no half turn)")
     print(f"summary written to {os.path.join(args.output, 'summary.csv')}")
     if not args.no_report:
         import matplotlib

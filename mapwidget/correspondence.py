@@ -34,8 +34,9 @@ from numpy.typing import ArrayLike
 from .analysis import OPERATORS, CollectionAnalysis, MapAnalysis, checked_k, decompose, default_k_source
 from .config import overriding
 from .diagnosis import MapDiagnosis, diagnose
+from .exceptions import MapWarning, outside_stacklevel
 from .fmap import pullback
-from .formats import ShapeLike, as_shape
+from .formats import ShapeLike, as_shape, base_hint
 from .measures import MeasureLike
 from .metrics import ErrorCurve, coverage, error_curve
 from .orientation import MapOrientation, orientation_of
@@ -91,10 +92,14 @@ def oriented(
     if n != source.n_vertices:
         raise ValueError(
             f"{name} has {n} entries but the source shape has {source.n_vertices} vertices; it has one entry per "
-            f"target vertex ({target.n_vertices}): if it maps target -> source (like pyFM's p2p_21), "
-            "pass direction='backward'"
+            f"target vertex ({target.n_vertices}): it maps target -> source (like pyFM's p2p_21): give the shapes "
+            "the other way round (on the command line, the target mesh first), or pass direction='backward'"
         )
-    return source, target, check_map(t, source.n_vertices, target.n_vertices, name=name)
+    checked = check_map(t, source.n_vertices, target.n_vertices, name=name)
+    hint = base_hint(checked, source, target)
+    if hint:  # the CLI refuses such a file (load_map with both shapes); a map read without them says it here
+        warnings.warn(f"{name}: {hint}", MapWarning, stacklevel=outside_stacklevel())
+    return source, target, checked
 
 
 class Correspondence:

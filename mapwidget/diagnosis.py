@@ -48,12 +48,15 @@ the 56 real algorithm maps stay at or below 0.43 and the true maps at or below
 0.23. At most 35 % reversed is "kept", more than 65 % "mirrored"
 (``flipped``), between "unclear".
 
-Not detected: a swap of front/back *and* left/right is a half turn, which keeps
-orientation, so ``flipped`` cannot see it. Where the half turn is close to an
-isometry of the shape (front and back legs alike) no signal here sees it
-either; only the parts where front and back differ (a head against a tail)
-score high. On the demo creature, whose half turn sends the head to the tail,
-the regions cover 12 % of the surface and ``flipped`` is False.
+A half turn: a swap of front/back *and* left/right (or of head/feet and
+left/right) keeps orientation, so ``flipped`` cannot see it; the map's rigid
+fit can (:mod:`mapwidget.orientation`): ``turned`` is True where it turns the
+target more than :data:`mapwidget.orientation.TURN_LIMIT` in the frame both
+files share, and ``swapped`` says what it swaps. On the shared data 6 of the 38
+non-isometric TOSCA maps are such half turns, and no other map is called one.
+Between files written in different frames nothing is claimed. Where the files
+do not share a frame, or the half turn is close to an isometry of the shape,
+only the parts where front and back differ (a head against a tail) score high.
 """
 
 from __future__ import annotations
@@ -71,7 +74,7 @@ from .analysis import MapAnalysis
 from .config import config_context
 from .formats import ShapeLike, as_pair
 from .nearest import nearest_neighbors
-from .orientation import VERDICTS, _triangle_orientation, orientation_verdict
+from .orientation import VERDICTS, _triangle_orientation, orientation_of, orientation_verdict, winding_decides
 from .shape import Shape, check_map
 from .spec import SpectralSpec
 from .spectrum import hks_of
@@ -309,6 +312,9 @@ class MapDiagnosis:
         (of the mean with the reverse map's, when one was given).
     reverse_orientation : float or None
         The same fraction for the reverse map, when one was given.
+    swapped : str
+        What the map's half turn swaps ("front and back", "head and feet"), or "" (see
+        :attr:`turned`; :attr:`mapwidget.orientation.MapOrientation.turned`).
     analysis : MapAnalysis
         The indicator analysis the ``indicators`` component came from.
     region_labels : (n_source,) int ndarray
@@ -330,6 +336,17 @@ class MapDiagnosis:
     region_labels: np.ndarray | None = field(default=None, repr=False)
     correspondence: Any = field(default=None, repr=False, compare=False)
     verdict: str = "kept"
+    swapped: str = ""
+
+    @property
+    def turned(self) -> bool:
+        """The map is a half turn: its fit turns the target by more than the turn limit."""
+        return bool(self.swapped)
+
+    @property
+    def globally_wrong(self) -> bool:
+        """The map mirrors the shape, or turns it half round: wrong as a whole, whatever its score."""
+        return self.verdict == "mirrored" or self.turned
 
     @property
     def spec(self) -> SpectralSpec | None:
@@ -344,6 +361,7 @@ class MapDiagnosis:
             f"{np.median(self.score):.2f}, {len(self.regions)} problem region(s) covering "
             f"{100 * self.problem_area:.1f}% (largest {100 * largest:.1f}%), "
             f"{100 * self.orientation:.0f}% of triangles reversed: {VERDICTS[self.verdict]}"
+            + (f"; TURNED: {self.swapped} swapped" if self.turned else "")
         )
 
     def target_labels(self, n_regions: int | None = None) -> np.ndarray:
@@ -380,6 +398,7 @@ class MapDiagnosis:
             "orientation": float(self.orientation),
             "flipped": bool(self.flipped),
             "verdict": self.verdict,
+            "turned": self.turned,
         }
         if self.reverse_orientation is not None:
             out["reverse_orientation"] = float(self.reverse_orientation)
@@ -516,12 +535,18 @@ def diagnose(analysis: MapAnalysis, *, reverse: ArrayLike | None = None, corresp
         )
         r_rev, v_rev = _triangle_orientation(target, source, rev)
         reverse_orientation = float(r_rev.sum() / max(v_rev.sum(), 1))
+    pair = analysis.correspondence if correspondence is None else correspondence
+    fit = pair.orientation if pair is not None else orientation_of(source, target, t)
+    verdict = orientation_verdict(
+        orientation if reverse_orientation is None else 0.5 * (orientation + reverse_orientation)
+    )
+    if verdict == "mirrored" and not winding_decides(source, target):
+        verdict = fit.verdict  # the winding of an open surface alone calls no map mirrored
     scored = [name for name in SCORE_TERMS if name in components]
     weight = sum(SCORE_TERMS[n][0] for n in scored)
     score = sum(SCORE_TERMS[n][0] * components[n] / SCORE_TERMS[n][1] for n in scored) / weight
     mass = source.voronoi_mass
     regions, labels = _regions(source, target, t, score, components, analysis, mass)
-    both = orientation if reverse_orientation is None else 0.5 * (orientation + reverse_orientation)
     return MapDiagnosis(
         source=source,
         target=target,
@@ -530,12 +555,13 @@ def diagnose(analysis: MapAnalysis, *, reverse: ArrayLike | None = None, corresp
         components=components,
         regions=regions,
         orientation=orientation,
-        flipped=orientation_verdict(both) == "mirrored",
-        verdict=orientation_verdict(both),
+        flipped=verdict == "mirrored",
+        verdict=verdict,
         analysis=analysis,
         reverse_orientation=reverse_orientation,
         region_labels=labels,
-        correspondence=analysis.correspondence if correspondence is None else correspondence,
+        correspondence=pair,
+        swapped=fit.swapped,
     )
 
 

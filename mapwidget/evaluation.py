@@ -9,18 +9,20 @@ command ``mapwidget evaluate`` writes them to ``summary.csv`` and a report.
 Row fields (:data:`ROW_FIELDS`): ``s_max`` and ``s_min`` (largest and
 smallest singular value at k), ``orthogonality`` (‖CᵀC − I‖_F), ``coverage``
 (share of the target's area the map reaches), ``median_score``,
-``problem_area``, ``n_regions``, ``orientation``, ``flipped``, ``verdict`` (from
-:func:`mapwidget.diagnose_map`), and with ground truth ``mean_error`` and
-``curve_auc`` (:meth:`mapwidget.Correspondence.error_curve`). :func:`rank_rows`
-ranks the rows in tiers (:data:`TIERS`): the maps whose orientation is kept,
-then those whose orientation is unclear, then those that mirror the shape,
-each tier by median score.
+``problem_area``, ``n_regions``, ``orientation``, ``flipped``, ``verdict``,
+``turned`` (what a half turn swaps, or None; from :func:`mapwidget.diagnose_map`),
+and with ground truth ``mean_error`` (geodesic, in √area) and ``curve_auc``
+(:meth:`mapwidget.Correspondence.error_curve`). :func:`rank_rows` ranks the
+rows in tiers (:data:`TIERS`): the maps whose orientation is kept, then those
+whose orientation is unclear, then those that mirror the shape or turn it half
+round, each tier by median score.
 """
 
 from __future__ import annotations
 
 import csv
 import os
+import re
 import warnings
 from collections.abc import Mapping
 from pathlib import Path
@@ -48,19 +50,30 @@ __all__ = [
     "rank_rows",
     "RANKING",
     "TIERS",
+    "tier_of",
+    "warning_kind",
 ]
 
-#: The tiers of :func:`rank_rows`, best first, by orientation verdict: a map that mirrors the shape is
-#: certainly globally wrong, one whose orientation is unclear may be right.
-TIERS = ("kept", "unclear", "mirrored")
+#: The tiers of :func:`rank_rows`, best first, by orientation: a map that mirrors the shape or turns it
+#: half round (front with back, or head with feet) is certainly globally wrong; one whose orientation is
+#: unclear may be right.
+TIERS = ("kept", "unclear", "mirrored or turned")
 #: How :func:`rank_rows` orders maps, as the report and ``mapwidget evaluate`` say it.
 RANKING = (
     "Ranked from the most trustworthy map (rank 1) in three tiers by orientation: first the maps whose "
-    "orientation is kept, then those whose orientation is unclear, then those that mirror the shape (certainly "
-    "globally wrong); within a tier by the median diagnosis score (no ground truth; lower is better). The "
-    "score cannot see a map that is globally wrong but keeps orientation (a symmetric swap, such as front and "
-    "back legs exchanged together with left and right): such a map can rank high."
+    "orientation is kept, then those whose orientation is unclear, then those that mirror the shape or turn it "
+    "half round (front swapped with back, or head with feet: certainly globally wrong); within a tier by the "
+    "median diagnosis score (no ground truth; lower is better). A half turn is judged only between files that "
+    "stand on the same axis; between files written in different frames such a map can rank high."
 )
+
+
+def tier_of(row: dict) -> int:
+    """A row's tier (:data:`TIERS`), 1 best: mirrored or turned is 3, unclear 2, kept 1."""
+    if row.get("verdict") == "mirrored" or row.get("turned"):
+        return 3
+    return 2 if row.get("verdict") == "unclear" else 1
+
 
 #: Columns of a pairs CSV: required, then optional.
 PAIR_COLUMNS = (("source", "target", "map"), ("base", "truth_source", "truth_target"))
@@ -76,6 +89,7 @@ ROW_FIELDS = (
     "orientation",
     "flipped",
     "verdict",
+    "turned",
     "mean_error",
     "curve_auc",
 )
@@ -119,6 +133,7 @@ def map_row(
         "orientation": d.orientation,
         "flipped": d.flipped,
         "verdict": d.verdict,
+        "turned": d.swapped or None,
         "mean_error": None,
         "curve_auc": None,
     }
@@ -316,33 +331,42 @@ def evaluate(
     rows = read_pairs(pairs) if isinstance(pairs, (str, os.PathLike)) else list(pairs)
     with overriding(cache=cache, progress=progress), progress_bar(len(rows), "maps", unit="map") as bar:
         results = parallel_calls(_evaluate_one, [(row, k) for row in rows], n_jobs, on_result=lambda: bar.update(1))
-    # each problem once per run, whether the maps ran here or in workers: named by its row, or by
-    # the rows it came from and how many when several rows share it (one truth file for many maps)
-    seen: dict[tuple, list] = {}
+    # each kind of problem once per run, whether the maps ran here or in workers: named by its row,
+    # or by the rows it came from and how many when several rows share it (one truth file for many
+    # maps, the same mesh finding in many meshes)
+    kinds: dict[tuple, dict[str, list]] = {}
     for row, (_, _, caught) in zip(rows, results):
-        for problem in dict.fromkeys(caught):
-            seen.setdefault(problem, []).append(row)
-    for (category, message), where in seen.items():
-        lines = [str(r["line"]) for r in where if "line" in r]
+        for category, message in dict.fromkeys(caught):
+            kinds.setdefault((category, warning_kind(message)), {}).setdefault(message, []).append(row)
+    for (category, _), messages in kinds.items():
+        where = [r for rows_of in messages.values() for r in rows_of]
+        first = next(iter(messages))
+        lines = list(dict.fromkeys(str(r["line"]) for r in where if "line" in r))
         named = where[0].get("pairs_file")
         if len(where) == 1:
             prefix = f"{named}, line {lines[0]}: " if named and lines else ""
-            warnings.warn(prefix + message, category, stacklevel=2)
-        else:
-            shown = ", ".join(lines[:8]) + (", ..." if len(lines) > 8 else "")
-            rows_said = f" (in {len(where)} rows" + (f": lines {shown} of {named}" if named and lines else "") + ")"
-            warnings.warn(message + rows_said, category, stacklevel=2)
+            warnings.warn(prefix + first, category, stacklevel=2)
+            continue
+        shown = ", ".join(lines[:8]) + (", ..." if len(lines) > 8 else "")
+        more = f"; {len(messages) - 1} more like it" if len(messages) > 1 else ""
+        rows_said = f" (in {len(lines)} rows{more}" + (f": lines {shown} of {named}" if named and lines else "") + ")"
+        warnings.warn(first + rows_said, category, stacklevel=2)
     return rank_rows([r for r, _, _ in results]), [th for _, th, _ in results]
+
+
+def warning_kind(message: str) -> str:
+    """What a warning says with its particulars (names, paths, numbers) left out: its kind."""
+    return re.sub(r"('[^']*'|\S*[/\\]\S*|\d+(\.\d+)?)", "_", message)
 
 
 def rank_rows(rows: list[dict]) -> list[dict]:
     """The rows with a ``rank`` (1 = most trustworthy) and a ``tier`` each (None for a row that failed), in their order.
 
     The tiers (:data:`TIERS`): orientation "kept", then "unclear", then
-    "mirrored"; within a tier by median score (see :data:`RANKING`).
+    "mirrored or turned" (:func:`tier_of`); within a tier by median score (see :data:`RANKING`).
     """
     ok = [i for i, r in enumerate(rows) if r.get("status") == "ok"]
-    tier = {i: TIERS.index(rows[i].get("verdict", "kept")) + 1 for i in ok}
+    tier = {i: tier_of(rows[i]) for i in ok}
     order = sorted(ok, key=lambda i: (tier[i], rows[i]["median_score"], i))
     rank = {i: n for n, i in enumerate(order, start=1)}
     return [
@@ -356,16 +380,14 @@ def rank_correlation(
 ) -> float | None:
     """Spearman correlation between a no-truth field and the true error over the rows that have both.
 
-    ``kept_only``: over the maps whose orientation verdict is "kept" only.
+    ``kept_only``: over the maps of the first tier only (orientation kept, no half turn).
     """
     from scipy.stats import spearmanr
 
     pairs = [
         (r[score], r[truth])
         for r in rows
-        if r.get(score) is not None
-        and r.get(truth) is not None
-        and (not kept_only or r.get("verdict", "kept") == "kept")
+        if r.get(score) is not None and r.get(truth) is not None and (not kept_only or tier_of(r) == 1)
     ]
     if len(pairs) < 3:
         return None

@@ -18,7 +18,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from .exceptions import MapWarning, MeshWarning
 from .nearest import nearest_neighbors
-from .shape import Shape, check_indexable, check_map, index_array
+from .shape import UNMATCHED, Shape, check_indexable, check_map, index_array
 
 #: What every ``source``, ``target`` or ``shape`` argument accepts: a Shape, an
 #: object with ``vertices`` and ``faces`` (trimesh, pyFM), a ``(vertices, faces)``
@@ -26,6 +26,7 @@ from .shape import Shape, check_indexable, check_map, index_array
 ShapeLike = Union[Shape, "tuple[ArrayLike, ArrayLike]", str, os.PathLike, Any]
 
 __all__ = [
+    "base_hint",
     "ShapeLike",
     "as_shape",
     "as_pair",
@@ -377,6 +378,9 @@ def load_map(
         check_indexable(shapes[1], "target")
         n_target = shapes[1].n_vertices
     if base == 1:
+        if values.min() < 0:
+            i = int(np.flatnonzero(values < 0)[0])
+            raise ValueError(f"{path}: entry {i} (source vertex {i}) is {values[i]}: {UNMATCHED}")
         if values.min() < 1:
             raise ValueError(
                 f"{path}: base=1 was given but the file contains index {values.min()}; is it 0-based? use base=0"
@@ -431,6 +435,29 @@ def landmark_distortion(a: ArrayLike, b: ArrayLike, source: Shape, target: Shape
     finite = np.isfinite(dm) & np.isfinite(dn)
     scale = dm[finite].mean() if finite.any() else 0.0
     return float(np.abs(dm - dn)[finite].mean() / scale) if scale > 0 else 0.0
+
+
+def base_hint(t: np.ndarray, source: Shape, target: Shape) -> str:
+    """One line when a map (0-based, checked) looks read with the wrong index base, else "".
+
+    It does when its entries shifted by one are a map too and tear clearly less
+    (:func:`tear_rate`, the rule of :func:`load_map`'s refusal): read with
+    base 0 from a 1-based file, every entry is one too high.
+    """
+    torn = None
+    for shift, base in ((-1, 1), (1, 0)):
+        other = t + shift
+        if other.min() < 0 or other.max() >= target.n_vertices:
+            continue
+        torn = tear_rate(t, source, target) if torn is None else torn
+        other_torn = tear_rate(other, source, target)
+        if other_torn < (torn - BASE_MARGIN) / BASE_RATIO:
+            return (
+                f"it looks read with the wrong index base: {100 * torn:.0f}% of adjacent source vertices land more "
+                f"than {TEAR_EDGES:g} edges apart on the target, but with every entry {shift:+d} only "
+                f"{100 * other_torn:.1f}%: read the file with load_map(path, base={base})"
+            )
+    return ""
 
 
 def _check_base(path, values, base, source, target):

@@ -4,7 +4,11 @@ Two questions about a map ``T: M → N`` that need no eigenbasis, and that the
 diagnosis, the evaluation's ranking and every picture answer the same way:
 
 *Does it mirror the shape?* The share of source triangles whose image winds
-against the target's surface normals (:func:`triangle_orientation`). A map
+against the target's surface normals (:func:`triangle_orientation`). Every
+shape's faces are wound outward where it is made (:class:`mapwidget.Shape`), so
+the share does not depend on a file's winding convention; where an open
+surface's outside cannot be read, a map is called mirrored only where a
+reflection also lays its points better than any rotation (:func:`winding_decides`). A map
 that sends left to right reverses almost every triangle (0.75–0.97 on the
 mirrored TOSCA truths, ``.sym.vts``); real algorithm maps and true maps stay
 far below. The verdict (:func:`orientation_verdict`) has a margin,
@@ -27,9 +31,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .axes import frame
 from .formats import ShapeLike, as_pair
 from .geometry import vertex_normals
 from .shape import Shape
+from .standing import auto_up
 
 __all__ = [
     "ORIENTATION_BAND",
@@ -37,8 +43,12 @@ __all__ = [
     "VERDICTS",
     "FIT_KEEP",
     "FIT_LIMIT",
+    "TURN_LIMIT",
+    "half_turn",
+    "rotation_angle",
     "triangle_orientation",
     "orientation_verdict",
+    "winding_decides",
     "rigid_fit",
     "MapOrientation",
     "map_orientation",
@@ -63,6 +73,11 @@ FIT_KEEP = 0.5
 #: Largest RMS distance of the kept pairs after the fit (shapes scaled to unit RMS radius) at
 #: which a map is still laid on its source: uniformly random indices fit no better than 0.6.
 FIT_LIMIT = 0.5
+#: A fit that turns the target more than this many degrees against the frame both files share
+#: swaps front with back, or head with feet: a half turn. On the shared data the half-turn maps turn
+#: it 131–180°, every other map at most 31° (one scrambled map, fit error 0.50, 97°): the limit is
+#: between, nearer the half turns, and a setting because other data may sit between.
+TURN_LIMIT = 120.0
 #: Rounds of trimming (each keeps :data:`FIT_KEEP` of the pairs nearest the last fit).
 _ROUNDS = 3
 #: Point pairs the fit uses at most (every m-th source vertex).
@@ -92,6 +107,12 @@ def _triangle_orientation(source: Shape, target: Shape, t: np.ndarray) -> tuple[
     surface = vertex_normals(target.vertices, target.faces)[image].sum(axis=1)
     valid = np.linalg.norm(normal, axis=1) > 0
     return valid & (np.einsum("ij,ij->i", normal, surface) < 0), valid
+
+
+def winding_decides(source: Shape, target: Shape) -> bool:
+    """Whether the triangles' winding says a map's handedness: both shapes' normals point outward
+    as far as their surfaces tell (:attr:`mapwidget.Shape.outside_known`)."""
+    return bool(source.outside_known and target.outside_known)
 
 
 def reversed_fraction(source: Shape, target: Shape, t: np.ndarray) -> float:
@@ -151,6 +172,28 @@ def rigid_fit(points: ArrayLike, partners: ArrayLike, *, reflect: bool = False) 
     return Q, float(np.sqrt((gap[kept] ** 2).mean()))
 
 
+def rotation_angle(R: np.ndarray) -> float:
+    """The angle of a rotation, in degrees (0..180)."""
+    return float(np.degrees(np.arccos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0))))
+
+
+def _rotation_axis(R: np.ndarray) -> np.ndarray:
+    """The unit axis of a rotation (its eigenvector of eigenvalue 1)."""
+    values, vectors = np.linalg.eig(R)
+    axis = np.real(vectors[:, int(np.argmin(np.abs(values - 1)))])
+    return axis / np.linalg.norm(axis)
+
+
+def half_turn(R: np.ndarray, up: str | None, limit: float = TURN_LIMIT) -> str:
+    """What a fit that turns a shape by more than ``limit`` degrees swaps, in the frame whose up axis
+    is ``up`` (an axis name): "front and back" (a turn about up), "head and feet" (about a horizontal
+    axis); "" under the limit, or where the frame is not shared (``up`` None)."""
+    if up is None or rotation_angle(R) <= limit:
+        return ""
+    about_up = abs(float(_rotation_axis(R) @ frame(up)[1])) >= np.cos(np.radians(45.0))
+    return "front and back" if about_up else "head and feet"
+
+
 def mirror_axis(Q: np.ndarray) -> np.ndarray:
     """The unit direction a reflection Q reverses (its eigenvector of eigenvalue -1)."""
     values, vectors = np.linalg.eig(Q)
@@ -182,6 +225,13 @@ class MapOrientation:
         ``fit_error <= FIT_LIMIT``: the map is consistent enough to lay the target on the source.
     mirror_axis : (3,) ndarray or None
         In the target's coordinates, the direction the map reverses (when mirrored).
+    turn : float
+        The angle (degrees) by which :attr:`rotation` turns the target.
+    up : str or None
+        The file axis both shapes stand on (:func:`mapwidget.standing.auto_up`), when they
+        share it: the frame :attr:`turned` is judged in; None where the files' frames differ.
+    swapped : str
+        What a half turn swaps ("front and back", "head and feet"; :func:`half_turn`), or "".
     """
 
     reversed_fraction: float
@@ -191,6 +241,23 @@ class MapOrientation:
     fit_error: float
     aligned: bool
     mirror_axis: np.ndarray | None = None
+    turn: float = 0.0
+    up: str | None = None
+    swapped: str = ""
+
+    @property
+    def turned(self) -> bool:
+        """The map is consistent enough to lay the target, and lays it turned by more than
+        :data:`TURN_LIMIT` in the frame both files share: a half turn."""
+        return bool(self.swapped)
+
+    def describe_turn(self, swapped: str | None = None) -> str:
+        """One line for a picture when the map is a half turn ("" otherwise); ``swapped``: what the
+        frames a picture stands the shapes in say it swaps (default :attr:`swapped`)."""
+        swapped = self.swapped if swapped is None else swapped
+        if not swapped:
+            return ""
+        return f"map looks turned: {swapped} swapped (its fit turns the target {self.turn:.0f}°)"
 
     def describe(self) -> str:
         """One line for a picture when the map is mirrored ("" otherwise)."""
@@ -217,9 +284,20 @@ def orientation_of(source: Shape, target: Shape, t: np.ndarray) -> MapOrientatio
     mirrored, axis = verdict == "mirrored", None
     if verdict != "kept":
         reflection, reflected_error = rigid_fit(points, partners, reflect=True)
+        reflects = reflected_error < min(error, FIT_LIMIT)
+        if verdict == "mirrored" and not winding_decides(source, target) and not reflects:
+            # an open surface's winding may face in or out: it alone calls no map mirrored
+            verdict, mirrored = "unclear", False
         # an unclear map is mirrored when a reflection lays its pairs better, and lays them at all
-        mirrored = mirrored or reflected_error < min(error, FIT_LIMIT)
+        mirrored = mirrored or reflects
         if mirrored:
             axis = mirror_axis(reflection)
             rotation, error = reflection @ (np.eye(3) - 2 * np.outer(axis, axis)), reflected_error
-    return MapOrientation(share, verdict, mirrored, rotation, error, error <= FIT_LIMIT, axis)
+    aligned = error <= FIT_LIMIT
+    # a half turn is judged only in a frame both files share (both stand on one file axis)
+    up_source, up_target = auto_up(source)[0], auto_up(target)[0]
+    up = up_source if up_source == up_target else None
+    swapped = half_turn(rotation, up) if aligned else ""
+    return MapOrientation(
+        share, verdict, mirrored, rotation, error, aligned, axis, rotation_angle(rotation), up, swapped
+    )

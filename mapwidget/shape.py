@@ -21,7 +21,13 @@ from .exceptions import MapWarning, MeshWarning, outside_stacklevel
 from .geometry import NEEDLE_RATIO, face_areas, face_cross, mass, stiffness
 from .nearest import nearest_neighbors
 
-__all__ = ["Shape", "check_map", "check_indexable", "index_array", "SolveLayout"]
+__all__ = ["Shape", "check_map", "check_indexable", "index_array", "SolveLayout", "UNMATCHED", "OUTSIDE_MARGIN"]
+
+#: What a negative entry of a map means, and what to do (check_map and load_map say it).
+UNMATCHED = (
+    "an unmatched vertex (a tool's -1 for no match)? A map needs a target vertex for every source vertex: "
+    "give each unmatched one a target (for instance the image of its nearest matched neighbour)"
+)
 
 
 def index_array(values, what, fix):
@@ -77,6 +83,10 @@ class Shape:
         What the checks below found, one line each (also said as a
         :class:`MeshWarning` when the shape was made): a shape made again, or
         a basis read from the cache, says the same.
+    outside_known : bool
+        Whether the faces are wound so that their normals point outward, as far
+        as the surface says (True for every closed surface): False for an open
+        surface whose outside cannot be read from its faces.
 
     Notes
     -----
@@ -98,9 +108,18 @@ class Shape:
                                  nearest vertex's values
     duplicated vertices (one     glued when bases are solved, so that seams do not act as
     position twice)              boundaries
+    faces wound against their    reoriented to agree with their neighbours (trimesh's
+    neighbours                   ``fix_winding``)
+    faces wound inward           reversed, so the normals point outward: a closed surface by its
+                                 signed volume, an open one (a scan) where its faces say so by
+                                 a margin (:data:`OUTSIDE_MARGIN`); an open surface whose
+                                 outside cannot be read is kept as wound, and a map's mirror
+                                 verdict does not rest on its winding (``outside_known`` False)
     ===========================  ================================================================
 
-    Each fix keeps the vertex order, since maps index vertices.
+    Each fix keeps the vertex order, since maps index vertices. The
+    orientation verdicts therefore do not depend on a file's winding
+    convention.
     """
 
     def __init__(self, vertices, faces, name=None, *, merged_corners=False):
@@ -156,6 +175,8 @@ class Shape:
         if first.size < f.shape[0]:
             findings.append(f"dropped {f.shape[0] - first.size} duplicate faces (the same three vertices as another)")
             f = f[np.sort(first)]
+        f, wound, self.outside_known = _outward(v, f)
+        findings += wound
         findings += _mesh_findings(v, f)
         for finding in findings:
             warnings.warn(f"{label}: {finding}", MeshWarning, stacklevel=outside_stacklevel())
@@ -322,6 +343,89 @@ class SolveLayout(NamedTuple):
         return int((self.multiplicity - 1).sum())
 
 
+#: An open surface's outside is read from its faces where their signed volume about the surface's
+#: centroid is at least this share of its absolute volume (1 for a closed convex surface, about 1 for
+#: a scan with small holes, about 0 for a sheet): below it, which side is out is not decided.
+OUTSIDE_MARGIN = 0.5
+
+
+def _outward(v: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, list[str], bool]:
+    """Faces wound consistently and outward (vertex order kept), what was changed, and whether the
+    outside could be read (see :class:`Shape`'s table; trimesh's ``fix_winding`` and ``fix_normals``)."""
+    from scipy.sparse.csgraph import breadth_first_order
+
+    found = []
+    n_faces = f.shape[0]
+    directed = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    owner = np.tile(np.arange(n_faces), 3)
+    low, high = np.minimum(directed[:, 0], directed[:, 1]), np.maximum(directed[:, 0], directed[:, 1])
+    # an undirected edge as one integer: a 1-D unique is many times faster than one over rows
+    _, edge, counts = np.unique(low * np.int64(v.shape[0]) + high, return_inverse=True, return_counts=True)
+    edge = edge.ravel()
+    # the faces on each manifold edge (two faces): agree when they run along it in opposite directions
+    order = np.argsort(edge, kind="stable")
+    paired = counts[edge[order]] == 2
+    first, second = order[paired][0::2], order[paired][1::2]
+    a, b = owner[first], owner[second]
+    same = directed[first, 0] == directed[second, 0]
+    if same.any():
+        # walk each component from one face, each face taking the winding its neighbour implies
+        relation = sp.coo_matrix((same.astype(np.float64) + 1.0, (a, b)), shape=(n_faces, n_faces)).tocsr()
+        relation = relation + relation.T
+        flip = np.zeros(n_faces, dtype=bool)
+        seen = np.zeros(n_faces, dtype=bool)
+        for root in range(n_faces):
+            if seen[root]:
+                continue
+            nodes, parents = breadth_first_order(relation, root, directed=False, return_predecessors=True)
+            seen[nodes] = True
+            # each face after its parent in the walk: its winding is its parent's, flipped where they agree
+            flips = np.asarray(relation[parents[nodes[1:]], nodes[1:]]).ravel() == 2.0
+            for node, parent, turn in zip(nodes[1:].tolist(), parents[nodes[1:]].tolist(), flips.tolist()):
+                flip[node] = flip[parent] ^ turn
+        f = np.where(flip[:, None], f[:, [0, 2, 1]], f)
+        still = (flip[a] ^ flip[b]) != same
+        found.append(
+            f"{int(flip.sum())} faces were wound against their neighbours: reoriented to agree (vertex order kept)"
+            + ("" if still.all() else "; the surface is not orientable everywhere")
+        )
+    # outward: each connected part's signed volume about its centroid (exact for a closed surface);
+    # parts by their vertices, so that a fin on a non-manifold edge belongs to the surface it is on
+    n_components, by_vertex = connected_components(
+        sp.coo_matrix((np.ones(directed.shape[0]), (directed[:, 0], directed[:, 1])), shape=(v.shape[0],) * 2),
+        directed=False,
+    )
+    component = by_vertex[f[:, 0]]
+    boundary = np.bincount(component[owner[counts[edge] == 1]], minlength=n_components) > 0
+    corners = v[f]
+    weight = np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1)
+    centroid = (
+        np.stack([np.bincount(component, weight * corners[:, :, c].mean(1), n_components) for c in range(3)], axis=1)
+        / np.maximum(np.bincount(component, weight, n_components), 1e-300)[:, None]
+    )
+    rel = corners - centroid[component][:, None, :]
+    det = np.einsum("ij,ij->i", rel[:, 0], np.cross(rel[:, 1], rel[:, 2]))
+    signed = np.bincount(component, det, n_components)
+    volume = np.bincount(component, np.abs(det), n_components)
+    share = signed / np.maximum(volume, 1e-300)
+    # a closed part says its outside exactly; an open one by a margin; a part without volume has none
+    decided = ~boundary | (np.abs(share) >= OUTSIDE_MARGIN) | (volume <= 1e-12 * max(volume.max(), 1e-300))
+    inward = decided & (signed < 0)
+    if inward.any():
+        f = np.where(inward[component][:, None], f[:, [0, 2, 1]], f)
+        found.append(
+            f"faces wound inward (normals pointing in) in {int(inward.sum())} of {int(np.unique(component).size)} parts: reversed, "
+            "so that the normals point outward (vertex order kept)"
+        )
+    known = bool(decided.all())
+    if not known:
+        found.append(
+            "an open surface whose outside cannot be read from its faces: kept as wound; a map's mirror verdict "
+            "does not rest on its winding alone"
+        )
+    return np.ascontiguousarray(f), found, known
+
+
 def _mesh_findings(v: np.ndarray, f: np.ndarray) -> list[str]:
     """What a mesh's faces hold that the method should know (see :class:`Shape`'s table)."""
     found = []
@@ -331,7 +435,7 @@ def _mesh_findings(v: np.ndarray, f: np.ndarray) -> list[str]:
     if thin.any():
         found.append(f"{int(thin.sum())} zero-area or needle faces: kept, their cotangent weights bounded")
     edges = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
-    _, per_edge = np.unique(edges, axis=0, return_counts=True)
+    _, per_edge = np.unique(edges[:, 0] * np.int64(v.shape[0]) + edges[:, 1], return_counts=True)
     if (per_edge > 2).any():
         found.append(
             f"{int((per_edge > 2).sum())} non-manifold edges (three faces or more on one edge): the Laplacian "
@@ -404,8 +508,8 @@ def check_map(t: ArrayLike, n_source: int, n_target: int, name: str = "map", war
     if lo < 0:
         i = int(np.flatnonzero(arr < 0)[0])
         raise ValueError(
-            f"{name} has a negative index {arr[i]} at source vertex {i}; entries must "
-            f"be target vertex indices in 0..{n_target - 1}"
+            f"{name} has a negative index {arr[i]} at source vertex {i}; entries must be target vertex indices "
+            f"in 0..{n_target - 1}: {UNMATCHED}"
         )
     if hi >= n_target:
         i = int(np.flatnonzero(arr >= n_target)[0])

@@ -180,7 +180,7 @@ def test_rank_rows_ranks_in_tiers_kept_then_unclear_then_mirrored():
     ]
     ranked = mw.evaluation.rank_rows(rows)
     assert [r["rank"] for r in ranked] == [4, None, 2, 3, 1]
-    assert [r["tier"] for r in ranked] == ["3 mirrored", None, "1 kept", "2 unclear", "1 kept"]
+    assert [r["tier"] for r in ranked] == ["3 mirrored or turned", None, "1 kept", "2 unclear", "1 kept"]
 
 
 def test_evaluate_ranks_mirrored_maps_last_and_says_what_the_score_cannot_see(noniso, tmp_path):
@@ -216,15 +216,24 @@ def test_evaluate_ranks_mirrored_maps_last_and_says_what_the_score_cannot_see(no
     assert done.returncode == 0, done.stderr
     summary = list(csv.DictReader(open(out / "summary.csv")))
     assert list(summary[0])[:3] == ["line", "rank", "tier"]
-    flagged = [r for r in summary if r["verdict"] != "kept"]
-    kept = [r for r in summary if r["verdict"] == "kept"]
-    assert len(flagged) == 2 and all("mirror" in r["map"] for r in flagged)
+    flagged = [r for r in summary if r["tier"] != "1 kept"]
+    kept = [r for r in summary if r["tier"] == "1 kept"]
+    # the two mirrored truths, and the BIM maps between the women, half turns (front and back swapped)
+    assert sorted(r["map"].rsplit("/", 1)[-1] for r in flagged) == [
+        "8_man_03_mirror.map",
+        "8_woman_03_8_woman_04.map",
+        "8_woman_03_mirror.map",
+        "8_woman_04_8_woman_03.map",
+    ]
+    turned = [r for r in flagged if r["turned"]]
+    assert len(turned) == 2 and all(r["turned"] == "front and back" and r["verdict"] == "kept" for r in turned)
     assert max(int(r["rank"]) for r in kept) < min(int(r["rank"]) for r in flagged)
-    assert {r["tier"] for r in kept} == {"1 kept"} and {r["tier"] for r in flagged} <= {"2 unclear", "3 mirrored"}
+    assert {r["tier"] for r in flagged} <= {"2 unclear", "3 mirrored or turned"}
     report = (out / "report.html").read_text()
-    assert "symmetric swap" in report and "three tiers by orientation" in report
-    assert "in tiers: orientation kept, then unclear, then mirrored" in done.stdout
-    assert "over the maps whose orientation is kept" in done.stdout
+    assert "turn it half round" in report and "three tiers by orientation" in report
+    assert "in tiers: orientation kept, then unclear, then mirrored or turned" in done.stdout
+    assert "over the maps of the first tier (orientation kept, no half turn)" in done.stdout
+    assert "[turned: front and back swapped]" in done.stdout
 
 
 # -- 5. "largest" is the largest region ---------------------------------------------------------------

@@ -227,8 +227,9 @@ def test_evaluate_writes_summary_and_report(dataset):
     assert rows[3]["error"] == "pairs.csv, line 5: base must be 0 or 1, got '2'"
     assert rows[0]["median_score"] == rows[1]["median_score"]  # the same map, 0- and 1-based
     page = (dataset / "out" / "report.html").read_text()
-    assert "Error curves" in page and page.count("data:image/png;base64,") == 3  # curves + 2 thumbnails
-    assert "n&lt;img src=x onerror=alert(1)&gt;.off" in page and "<img src=x" not in page
+    # the curves, the thumbnails' one colour bar and 2 thumbnails
+    assert "Error curves" in page and page.count("data:image/png;base64,") == 4
+    assert "n&lt;img src=x onerror=alert(1)&gt;" in page and "<img src=x" not in page  # the pair, by name
     assert not list((dataset / "out").glob("*.partial"))
 
 
@@ -279,7 +280,8 @@ def test_the_report_table_fits_a_1200_px_window_with_the_rank_and_verdict_in_sig
         browser.close()
     assert width <= 1200, width  # no sideways scroll of the page: the table scrolls in its own box
     right = dict(headers)
-    for name in ("rank", "tier", "verdict", "median_score"):
+    # what the ranking reads and the ground truth, in sight without scrolling
+    for name in ("rank", "tier", "verdict", "median score", "true mean error (√area)", "error-curve AUC"):
         assert right[name] <= 1200, (name, right[name])
 
 

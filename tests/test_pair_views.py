@@ -237,11 +237,11 @@ def test_static_figure_draws_only_the_visible_landmarks(monkeypatch):
 #: Pictures of good shared maps that are wrong without a note, each with the reason; strict, so
 #: that a rule that fixes one shows up here.
 SILENT_MISSES = {
-    "camel 5->1": "the source file is read lying on its side, clearly",
     "camel 5->3": "the source file is read lying on its side, clearly",
     "camel 5->7": "the source file is read lying on its side, clearly",
     "camel 7->5": "the target file is read lying on its side, clearly, and the map lays the source's up near it",
-    "bcicp 8_gorilla_03->8_woman_03": "the map leans the woman 45°+ by pose, and her own up is a guess",
+    "bcicp 8_woman_04->8_gorilla_04": "the fit is loose (error 0.46 of the radius) and lays the gorilla 42° off "
+    "the heading its truth gives; 'up guessed' was said over it until the note kept to weak evidence (#40)",
     "sumner cat-00->07": "the map leans the curled cat 45°+ by pose, and its own up is a guess",
 }
 

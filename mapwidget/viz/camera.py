@@ -17,7 +17,9 @@ Every view (3D scenes, HTML pages, figures, thumbnails) draws a shape in its
    from it (files are written upright; the rest of the tilt is the pose),
    else the axis nearest to where the map lays it, and the picture says so.
 3. **A map too inconsistent to fit** leaves the target on its own ``auto``
-   up, and the picture says so.
+   up, and the picture says so. **A half turn** (the fit turns the target more
+   than :data:`mapwidget.orientation.TURN_LIMIT` in a frame both files share)
+   is drawn as the map lays it, and the picture says what it swaps.
 4. **Facing**: a static figure turns the source so that its strongest values
    face the viewer (:func:`facing_azimuth`); a target laid by the map turns with it.
 """
@@ -25,18 +27,13 @@ Every view (3D scenes, HTML pages, figures, thumbnails) draws a shape in its
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
 from ..axes import UP_AXES, UP_CHOICES, checked_up, frame, turn
 from ..config import up_setting
-from ..geometry import face_areas, vertex_normals
-from ..orientation import MapOrientation, map_orientation
-
-try:
-    from scipy.spatial import QhullError
-except ImportError:  # scipy < 1.11
-    from scipy.spatial.qhull import QhullError
+from ..geometry import vertex_normals
+from ..orientation import MapOrientation, half_turn, map_orientation
+from ..standing import auto_up
 
 # fmt: off
 __all__ = ["UP_AXES", "UP_CHOICES", "FOV", "VIEW", "DEFAULT_AZIM", "GUESSED", "checked_up", "frame", "upright",
@@ -49,15 +46,6 @@ FOV = 36.0
 #: Elevation and azimuth (degrees) of the default camera: above and to the right of the shape's
 #: front (view +z), so that its front, one side and its top are all seen.
 VIEW = (20.0, 25.0)
-#: Thickness of the slab of lowest vertices taken as a side's ground contact, as a share of the
-#: shape's extent: the soles of feet, not the ankles.
-CONTACT_SLAB = 0.03
-#: How many times the ground of the opposite side a side needs for its contact to decide up from
-#: down (:func:`auto_up`): spread feet against a head, a hand or the top of a back.
-SIGN_MARGIN = 3.0
-#: How many times the other axis' ground the chosen axis needs for :func:`auto_up` to call it
-#: without a note: a shape that rests nearly as well on its flank may be lying.
-AXIS_MARGIN = 1.5
 #: Weight of the default azimuth in :func:`facing_azimuth`: where no side shows the strong values
 #: clearly better (a spot on top of a head), the usual front view stays.
 FACING_PRIOR = 0.15
@@ -79,49 +67,6 @@ def unit_frame(vertices, up="+y") -> np.ndarray:
     centre = 0.5 * (v.min(0) + v.max(0))
     radius = np.linalg.norm(v - centre, axis=1).max() or 1.0
     return ((v - centre) / radius).astype(np.float32)
-
-
-def _contact(shape) -> dict[str, tuple[float, float]]:
-    """Per up candidate (±y, ±z): ``(contact, height)``, the convex hull of the lowest :data:`CONTACT_SLAB`
-    as a share of the bounding box's face, and the area centroid's offset from the box centre, in extents."""
-    v, faces = shape.vertices, shape.faces
-    lo, hi = v.min(0), v.max(0)
-    extent = np.where(hi > lo, hi - lo, 1.0)
-    area = face_areas(v, faces)
-    centroid = (v[faces].mean(1) * area[:, None]).sum(0) / max(area.sum(), 1e-300)
-    out = {}
-    for axis in (1, 2):
-        floor = [0, 3 - axis]
-        for sign in (1.0, -1.0):
-            h = sign * v[:, axis]
-            low = v[h <= h.min() + CONTACT_SLAB * extent[axis]][:, floor]
-            try:
-                hull = ConvexHull(low).volume / (extent[floor[0]] * extent[floor[1]]) if len(low) >= 3 else 0.0
-            except QhullError:  # a collinear contact
-                hull = 0.0
-            height = sign * (centroid[axis] - 0.5 * (lo[axis] + hi[axis])) / extent[axis]
-            out[("+" if sign > 0 else "-") + "xyz"[axis]] = (hull, height)
-    return out
-
-
-def auto_up(shape) -> tuple[str, bool]:
-    """``(axis, weak)``: the file axis a shape stands on by itself, and whether that is a guess.
-
-    Mesh files are written y-up or z-up, so the axis is ±y or ±z: the one whose
-    lowest slab spans the widest ground (the feet), on the side with the
-    wider contact, or, when the two sides are within :data:`SIGN_MARGIN` of
-    each other, the side towards which the surface area lies (legs are thin,
-    bodies high). ``weak`` is True when the sign came from the area, or the
-    other axis' ground is within :data:`AXIS_MARGIN` of the chosen one's.
-    """
-    evidence = _contact(shape)
-    widest = {a: max(evidence["+" + a][0], evidence["-" + a][0]) for a in "yz"}
-    axis = max("yz", key=lambda a: widest[a])
-    plus, minus = evidence["+" + axis][0], evidence["-" + axis][0]
-    by_contact = max(plus, minus) > SIGN_MARGIN * min(plus, minus)
-    positive = plus >= minus if by_contact else evidence["+" + axis][1] > 0
-    weak = not by_contact or max(widest.values()) <= AXIS_MARGIN * min(widest.values())
-    return ("+" if positive else "-") + axis, weak
 
 
 class PairViews(tuple):
@@ -194,6 +139,10 @@ def pair_views(source, target, t=None, *, up=None, anchor="source", orientation=
     notes.append(fit.describe())
     own, weak = auto_up(second)
     name = "target" if anchor == "source" else "source"
+    # a half turn is claimed only in a frame the files share: the anchor's up (given or auto) is the other's
+    shared = first_up if isinstance(first_up, str) and first_up == own else None
+    turned = fit.describe_turn(half_turn(fit.rotation, shared) if fit.aligned else "")
+    notes.append(turned)
     if not fit.aligned:
         notes.append(f"map too inconsistent to align: {name} on its own up")
         other = frame(own)
@@ -203,7 +152,7 @@ def pair_views(source, target, t=None, *, up=None, anchor="source", orientation=
         laid, i = R.T @ up_anchor, int(np.argmax(np.abs(R.T @ up_anchor)))  # where the fit lays it, nearest axis
         axis = own if not weak and frame(own)[1] @ laid > 0 else ("+" if laid[i] > 0 else "-") + "xyz"[i]
         other = anchored @ turn(R @ frame(axis)[1], up_anchor) @ R  # that axis up, the fit's heading kept
-        if not weak and own != axis:  # its own up reads clearly otherwise: a pose, a wrong map or a misread
+        if not weak and own != axis and not turned:  # its own up reads clearly otherwise: a pose or a misread
             notes.append(f"{name} as the map lays it, {90 if own[1] != axis[1] else 180}° from its own up ({own})")
     views = (anchored, other) if anchor == "source" else (other, anchored)
     return PairViews(*views, up=first_up, turned=fit.aligned, orientation=fit, notes=[n for n in notes if n])
