@@ -8,10 +8,15 @@ skips are then failures, so that CI never passes by skipping.
 """
 
 import os
+import sys
+from pathlib import Path
 
 import pytest
 
-# A relative $MAPWIDGET_DATA (the README says `export MAPWIDGET_DATA=../shared/data`) is taken from
+sys.path.insert(0, str(Path(__file__).resolve().parent / "tests"))  # the tests' helpers, for one sentence
+from helpers import where_data  # noqa: E402
+
+# A relative $MAPWIDGET_DATA (CONTRIBUTING says `export MAPWIDGET_DATA=../shared/data`) is taken from
 # where pytest starts, once, for everything this run starts: notebook kernels run in their own
 # folders, and subprocesses and browser kernels in temporary ones.
 if os.environ.get("MAPWIDGET_DATA", "").strip():
@@ -19,6 +24,8 @@ if os.environ.get("MAPWIDGET_DATA", "").strip():
 
 #: The words every skip for want of the shared data says (and only those skips).
 DATA_SKIP = "needs the shared data"
+
+
 #: The variable that turns those skips into failures.
 REQUIRE_DATA = "MAPWIDGET_REQUIRE_DATA"
 
@@ -44,6 +51,4 @@ def pytest_runtest_makereport(item, call):
 def pytest_terminal_summary(terminalreporter):
     skipped = [r for r in terminalreporter.stats.get("skipped", []) if DATA_SKIP in _reason(r)]
     if skipped:
-        terminalreporter.write_line(
-            f"{len(skipped)} tests were skipped: they need the shared data; export MAPWIDGET_DATA=../shared/data to run them"
-        )
+        terminalreporter.write_line(f"{len(skipped)} tests were skipped: they need the shared data; {where_data()}")

@@ -112,9 +112,26 @@ def _write_gallery(app):
             target.write_bytes(png)
 
 
+#: The line that tells nbval to compare a cell's output: for the tests, not for the reader.
+CHECK_MARK = "# NBVAL_CHECK_OUTPUT"
+
+
+def _hide_test_markers(app, doctree):
+    """Drop the tests' marker lines from the tutorials' code cells."""
+    from docutils import nodes
+
+    for block in list(doctree.findall(nodes.literal_block)):
+        text = block.astext()
+        if CHECK_MARK not in text:
+            continue
+        kept = "\n".join(line for line in text.splitlines() if line.strip() != CHECK_MARK)
+        block.replace_self(nodes.literal_block(kept, kept, **block.attributes))
+
+
 def setup(app):
     app.connect("builder-inited", _write_gallery)
     app.connect("autodoc-process-signature", _public_signature)
+    app.connect("doctree-read", _hide_test_markers)
 
 
 # --- theme -----------------------------------------------------------------------------------

@@ -20,7 +20,8 @@ from .diagnosis import MapDiagnosis, Region
 from .evaluation import compare_maps, evaluate
 from .exceptions import MapWarning, MeshWarning
 from .fmap import functional_map, pullback
-from .io import as_shape, load_analysis, load_map, load_shape, load_vts, map_from_vts, save_analysis, save_map, save_npz
+from .formats import as_shape, load_map, load_shape, load_vts, map_from_vts, save_map
+from .io import load_analysis, save_analysis, save_npz
 from .metrics import ErrorCurve, detection_auc, geodesic_error, smoothed_area_distortion, support_area
 from .shape import Shape, check_map
 from .spec import SpectralSpec

@@ -24,7 +24,8 @@ from .axes import checked_up
 from .correspondence import analyze_map, diagnose_map
 from .diagnosis import region_summary
 from .evaluation import ROW_FIELDS, evaluate, rank_correlation, read_pairs
-from .io import load_map, load_shape, map_from_vts, save_analysis
+from .formats import load_map, load_shape, map_from_vts
+from .io import save_analysis
 from .measures import MEASURES
 from .metrics import detection_auc, error_curve
 from .orientation import VERDICTS

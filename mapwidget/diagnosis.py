@@ -183,7 +183,8 @@ def _anchor_distortion(source, target, t, n_anchors=N_ANCHORS, window=ANCHOR_WIN
     anchors, dm = _anchors(source, m)
     images, inverse = np.unique(t[anchors], return_inverse=True)
     dn = (dijkstra(target.graph, directed=False, indices=images) / np.sqrt(target.area))[inverse][:, t]
-    gap = np.abs(dn - dm)
+    with np.errstate(invalid="ignore"):  # inf - inf: both sides unreachable (parts of several pieces)
+        gap = np.abs(dn - dm)
     # a vertex in another component than an anchor (or its image) has no distance to it
     reachable = np.isfinite(gap)
     gap[~reachable] = 0.0

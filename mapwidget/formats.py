@@ -115,6 +115,8 @@ def _read_off(path):
             verts[i] = [float(parts[0]), float(parts[1]), float(parts[2])]
         except (ValueError, IndexError):
             raise _fail(path, no, f"vertex {i}: expected three numbers, found {text[:60]!r}") from None
+        if not np.all(np.isfinite(verts[i])):
+            raise _fail(path, no, f"vertex {i} has NaN or infinite coordinates ({text[:60]!r}); repair them first")
     polys = []
     for i in range(nf):
         no, text = body[nv + i]
@@ -145,6 +147,12 @@ def _read_obj(path):
                 verts.append((float(parts[1]), float(parts[2]), float(parts[3])))
             except (ValueError, IndexError):
                 raise _fail(path, no, f"expected 'v x y z', found {text[:60]!r}") from None
+            if not np.all(np.isfinite(verts[-1])):
+                raise _fail(
+                    path,
+                    no,
+                    f"vertex {len(verts) - 1} has NaN or infinite coordinates ({text[:60]!r}); repair them first",
+                )
         elif tag == "f":
             idx = []
             for tok in parts[1:]:
@@ -253,26 +261,23 @@ def load_shape(path: str | os.PathLike, name: str | None = None) -> Shape:
     suffix = path.suffix.lower()
     if path.stat().st_size == 0:
         raise _fail(path, None, "the file is empty")
+    split = 0
     if suffix == ".off":
         verts, polys = _read_off(path)
     elif suffix == ".obj":
         verts, polys = _read_obj(path)
     else:
-        verts, polys = _read_with_trimesh(path)
+        verts, polys, split = _read_with_trimesh(path)
     merged = False
     if suffix == ".stl":
         n_corners = verts.shape[0]
         verts, polys = _merge_stl_corners(path, verts, polys)
         merged = verts.shape[0] < n_corners
-    faces, n_split = _fan(polys) if isinstance(polys, list) else (polys, 0)
-    if n_split:
-        warnings.warn(
-            f"{path}: {n_split} polygons with more than 3 corners were split into triangles", MeshWarning, stacklevel=2
-        )
+    faces, n_split = _fan(polys) if isinstance(polys, list) else (polys, split)
     if faces.shape[0] == 0:
         raise _fail(path, None, "the mesh has no faces; mapwidget needs a triangle mesh")
     try:
-        return Shape(verts, faces, name=name, merged_corners=merged)
+        return Shape(verts, faces, name=name, merged_corners=merged, split_polygons=n_split)
     except ValueError as exc:
         raise ValueError(f"{path}: {exc}") from None
 
@@ -300,6 +305,24 @@ def _merge_stl_corners(path, verts, faces):
     return merged, relabel[inverse.ravel()][np.asarray(faces)]
 
 
+def _split_by_trimesh(mesh) -> int:
+    """How many polygons of more than 3 corners a PLY file trimesh read held (it splits them silently)."""
+    face = getattr(mesh, "metadata", {}).get("_ply_raw", {}).get("face", {})
+    data = face.get("data") if isinstance(face, dict) else None
+    if isinstance(data, dict):  # an ASCII file: the lists as read
+        corners = data.get("vertex_indices")
+    elif isinstance(data, np.ndarray) and data.dtype.names and "vertex_indices" in data.dtype.names:
+        corners = data["vertex_indices"]  # a binary file: a structured array
+    else:
+        return 0
+    if corners is None:
+        return 0
+    corners = np.asarray(corners, dtype=object) if not isinstance(corners, np.ndarray) else corners
+    if corners.dtype != object and corners.ndim == 2:
+        return int(corners.shape[0]) if corners.shape[1] > 3 else 0
+    return int(sum(len(c) > 3 for c in corners))
+
+
 def _read_with_trimesh(path):
     # imported on first use: trimesh takes ~0.5 s to import, and OFF/OBJ need none of it
     import trimesh
@@ -314,7 +337,7 @@ def _read_with_trimesh(path):
         raise ValueError(f"{path}: no vertices could be read (empty or truncated file?)")
     if f.ndim != 2 or f.shape[0] == 0:
         raise ValueError(f"{path}: no faces could be read; mapwidget needs a triangle mesh, not a point cloud")
-    return v, f
+    return v, f, _split_by_trimesh(mesh)
 
 
 def load_map(

@@ -32,7 +32,7 @@ import numpy as np
 from .analysis import MapAnalysis, explicit_k_source
 from .correspondence import Correspondence
 from .diagnosis import MapDiagnosis
-from .formats import (
+from .formats import (  # noqa: F401  (the readers' old home: code that imports them from here still works)
     TEAR_EDGES,
     ShapeLike,
     as_pair,
@@ -49,22 +49,8 @@ from .shape import Shape
 from .spec import SpectralSpec
 from .spectrum import BasisStore, LaplaceBasis
 
-__all__ = [
-    "ShapeLike",
-    "as_shape",
-    "as_pair",
-    "load_shape",
-    "load_map",
-    "save_map",
-    "map_from_vts",
-    "load_vts",
-    "tear_rate",
-    "landmark_distortion",
-    "TEAR_EDGES",
-    "save_analysis",
-    "load_analysis",
-    "save_npz",
-]
+# the readers and writers of files live in mapwidget.formats (still importable from here)
+__all__ = ["save_analysis", "load_analysis", "save_npz"]
 
 #: The format written by :func:`save_analysis` (files written by ``MapAnalysis.save`` before 0.2 read alike).
 ANALYSIS_FORMAT = "mapwidget.MapAnalysis/1"

@@ -76,6 +76,9 @@ class Shape:
         corners (an STL file, see :func:`mapwidget.load_shape`): its vertex
         order is not a file's, so an index map cannot refer to it
         (:func:`check_indexable`).
+    split_polygons : int
+        How many polygons of more than three corners a reader split into these
+        triangles (:func:`mapwidget.load_shape`): said once, and kept in ``findings``.
 
     Attributes
     ----------
@@ -95,7 +98,7 @@ class Shape:
     ===========================  ================================================================
     finding                      what happens
     ===========================  ================================================================
-    quads                        split into two triangles each
+    quads, polygons              split into triangles (two a quad; a reader's polygons in a fan)
     a face with a repeated       dropped (it has no area and no stiffness)
     vertex
     a duplicate face (the same   dropped: the Laplacian would count its edges twice
@@ -122,7 +125,7 @@ class Shape:
     convention.
     """
 
-    def __init__(self, vertices, faces, name=None, *, merged_corners=False):
+    def __init__(self, vertices, faces, name=None, *, merged_corners=False, split_polygons=0):
         label = f"shape {name!r}" if name else "shape"
         v = np.asarray(vertices)
         if v.dtype == object or v.dtype.kind not in "iuf":
@@ -143,12 +146,11 @@ class Shape:
         if f.ndim != 2 or f.shape[0] == 0:
             raise ValueError(f"{label}: faces must have shape (n_faces, 3) with at least one face, got {f.shape}")
         f = index_array(f, f"{label}: faces", "faces are 0-based vertex indices")
+        findings: list[str] = []
+        if split_polygons:
+            findings.append(f"{split_polygons} polygons with more than 3 corners were split into triangles")
         if f.shape[1] == 4:
-            warnings.warn(
-                f"{label}: {f.shape[0]} quad faces were split into triangles",
-                MeshWarning,
-                stacklevel=2,
-            )
+            findings.append(f"{f.shape[0]} quad faces were split into triangles")
             f = _triangulate(f)
         elif f.shape[1] != 3:
             raise ValueError(
@@ -163,7 +165,6 @@ class Shape:
             raise ValueError(
                 f"{label}: face {row} indexes vertex {bad}, but the mesh has {n} vertices (valid: 0..{n - 1}){hint}"
             )
-        findings: list[str] = []
         repeated = (f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
         if repeated.any():
             findings.append(f"dropped {int(repeated.sum())} faces with a repeated vertex")
@@ -387,7 +388,7 @@ def _outward(v: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, list[str], bool]
         still = (flip[a] ^ flip[b]) != same
         found.append(
             f"{int(flip.sum())} faces were wound against their neighbours: reoriented to agree (vertex order kept)"
-            + ("" if still.all() else "; the surface is not orientable everywhere")
+            + ("; the surface is not orientable everywhere" if still.any() else "")
         )
     # outward: each connected part's signed volume about its centroid (exact for a closed surface);
     # parts by their vertices, so that a fin on a non-manifold edge belongs to the surface it is on
@@ -406,10 +407,11 @@ def _outward(v: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, list[str], bool]
     rel = corners - centroid[component][:, None, :]
     det = np.einsum("ij,ij->i", rel[:, 0], np.cross(rel[:, 1], rel[:, 2]))
     signed = np.bincount(component, det, n_components)
-    volume = np.bincount(component, np.abs(det), n_components)
-    share = signed / np.maximum(volume, 1e-300)
-    # a closed part says its outside exactly; an open one by a margin; a part without volume has none
-    decided = ~boundary | (np.abs(share) >= OUTSIDE_MARGIN) | (volume <= 1e-12 * max(volume.max(), 1e-300))
+    share = signed / np.maximum(np.bincount(component, np.abs(det), n_components), 1e-300)
+    # a closed part says its outside exactly; an open one by a margin (a flat one never); a part
+    # without area (degenerate faces, vertices in no face) has none to say
+    area = np.bincount(component, weight, n_components)
+    decided = ~boundary | (np.abs(share) >= OUTSIDE_MARGIN) | (area <= 1e-12 * max(area.max(), 1e-300))
     inward = decided & (signed < 0)
     if inward.any():
         f = np.where(inward[component][:, None], f[:, [0, 2, 1]], f)

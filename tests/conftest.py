@@ -2,7 +2,7 @@ import os
 
 import pytest
 
-from helpers import data_dir, session_cache
+from helpers import data_dir, session_cache, where_data
 
 # Progress bars off and a private cache for the whole test run; tests that
 # exercise the cache point MAPWIDGET_CACHE at their own folder.
@@ -75,7 +75,7 @@ def data():
     """The shared real-data folder; skips with a message when it is not configured."""
     d = data_dir()
     if d is None:
-        pytest.skip("needs the shared data: MAPWIDGET_DATA is not set (export MAPWIDGET_DATA=../shared/data)")
+        pytest.skip(f"needs the shared data: MAPWIDGET_DATA is not set ({where_data()})")
     if not d.is_dir():
         pytest.skip(f"needs the shared data: MAPWIDGET_DATA={d} is not a folder")
     return d

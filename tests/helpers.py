@@ -39,6 +39,17 @@ def wait_for_draw(page, after: int = 0, timeout: float = 30.0) -> int:
     return page.evaluate(DRAWS_JS)
 
 
+def where_data() -> str:
+    """How to give this run the shared data: the repository's data folder where there is one beside
+    the clone (as in CI), else how to point ``MAPWIDGET_DATA`` at a folder of one's own."""
+    if (Path(__file__).resolve().parent.parent.parent / "shared" / "data").is_dir():
+        return "export MAPWIDGET_DATA=../shared/data"
+    return (
+        "the data are not in this clone: point MAPWIDGET_DATA at a folder of meshes and maps laid out as "
+        "CONTRIBUTING.md's 'The real data' says"
+    )
+
+
 def data_dir():
     value = os.environ.get("MAPWIDGET_DATA")
     return Path(value) if value else None

@@ -232,7 +232,9 @@ def test_evaluate_ranks_mirrored_maps_last_and_says_what_the_score_cannot_see(no
     report = (out / "report.html").read_text()
     assert "turn it half round" in report and "three tiers by orientation" in report
     assert "in tiers: orientation kept, then unclear, then mirrored or turned" in done.stdout
-    assert "over the maps of the first tier (orientation kept, no half turn)" in done.stdout
+    # the correlation is said with what its sign means (the first tier has too few maps for its own)
+    assert "rank correlation (Spearman) of the median score with the true mean error: " in done.stdout
+    assert "maps with ground truth: positive, " in done.stdout or "maps with ground truth: negative, " in done.stdout
     assert "[turned: front and back swapped]" in done.stdout
 
 

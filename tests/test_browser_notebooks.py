@@ -39,6 +39,7 @@ from helpers import (
     stop_jupyter,
     wait_for_draw,
     wait_until,
+    where_data,
 )
 
 pytestmark = pytest.mark.ui
@@ -183,7 +184,7 @@ def test_notebook_runs_clean_in_the_browser(server, context, lab, path):
     front_end, base, _ = server
     nb = nbformat.read(path, as_version=4)
     if nb.metadata.get("mapwidget", {}).get("needs_data") and data_dir() is None:
-        pytest.skip(f"{path.name} needs the shared data: export MAPWIDGET_DATA=../shared/data")
+        pytest.skip(f"{path.name} needs the shared data: {where_data()}")
     dialogs = []
     page, scope, cells = _run_all(context, lab, base, path.name, dialogs)
     try:

@@ -68,9 +68,7 @@ def test_every_internal_link_and_picture_resolves_and_nothing_is_remote(site):
     pages = {p: _parse(p) for p in site.rglob("*.html")}
     broken, remote = [], []
     for path, page in pages.items():
-        # viewcode's source listings link each name to its entry, re-exported names too, which have
-        # their entry under the module that defines them: only their files are checked
-        listing = "_modules" in path.relative_to(site).parts
+        # the source listings too (viewcode's, under _modules): every name links to its entry
         for src in page.sources:
             if src.startswith("data:") or not urlsplit(src).path:
                 continue
@@ -87,7 +85,7 @@ def test_every_internal_link_and_picture_resolves_and_nothing_is_remote(site):
                 target = target / "index.html"
             if not target.is_file():
                 broken.append(f"{path.relative_to(site)}: {href}")
-            elif parts.fragment and target.suffix == ".html" and not listing:
+            elif parts.fragment and target.suffix == ".html":
                 ids = pages[target].ids if target in pages else _parse(target).ids
                 if unquote(parts.fragment) not in ids:
                     broken.append(f"{path.relative_to(site)}: {href} (no such anchor)")

@@ -7,8 +7,12 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+#: What a run without the data ends with: how to give it the data (the folder beside the clone, or one's own)
 SUMMARY = re.compile(
-    r"^(\d+) tests were skipped: they need the shared data; export MAPWIDGET_DATA=\.\./shared/data to run them$", re.M
+    r"^(\d+) tests were skipped: they need the shared data; (export MAPWIDGET_DATA=\.\./shared/data|the data are "
+    r"not in this clone: point MAPWIDGET_DATA at a folder of meshes and maps laid out as CONTRIBUTING.md's 'The "
+    r"real data' says)$",
+    re.M,
 )
 
 

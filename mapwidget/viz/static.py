@@ -28,7 +28,7 @@ from .camera import VIEW, frame, standing
 from .colors import DEFAULT_CMAP, REGION_PALETTE, SCORE_CMAP, checked_range, hex_colour, shared_range
 from .deps import require
 from .display import VIEWS, Selection, Subject
-from .mpl import (
+from .mpl import (  # noqa: F401  (draw_shape, join_points, visible, plot_singular_values: their old home)
     azimuths,
     draw_pane,
     draw_shape,
@@ -40,7 +40,7 @@ from .mpl import (
     view_direction,
     visible,
 )
-from .paints import (
+from .paints import (  # noqa: F401  (score_range: its old home)
     PATTERN_SIZE,
     checked_pattern_size,
     frames_of,
@@ -56,19 +56,9 @@ from .theme import THEME
 if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
     from matplotlib.figure import Figure
 
-__all__ = [
-    "indicator_panels",
-    "plot_analysis",
-    "plot_shapes",
-    "plot_error_curves",
-    "plot_singular_values",
-    "draw_shape",
-    "join_points",
-    "visible",
-    "plot_diagnosis",
-    "plot_texture",
-    "score_range",
-]
+# draw_shape, join_points, visible, plot_singular_values (mapwidget.viz.mpl) and score_range
+# (mapwidget.viz.paints) are importable from here too, and documented where they are defined
+__all__ = ["indicator_panels", "plot_analysis", "plot_shapes", "plot_error_curves", "plot_diagnosis", "plot_texture"]
 
 
 def _save(fig, path, dpi):
