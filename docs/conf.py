@@ -5,7 +5,7 @@ tutorials (the notebooks, with their committed outputs), the gallery and the API
     python -m sphinx -W -b html docs docs/_build/html      # then open docs/_build/html/index.html
 
 The site works from ``file://`` and loads nothing from the network (MathJax is served from the
-build by sphinx-mathjax-offline; the notebooks' widgets are shown as the PNG each one carries).
+build by sphinx-mathjax-offline; the notebooks' widgets are shown as the offline page or the PNG each one carries).
 CI builds it with warnings as errors and opens it in Chromium (tests/test_docs.py).
 """
 
@@ -15,6 +15,7 @@ import re
 from pathlib import Path
 
 import mapwidget
+from mapwidget.viz.html import FIGURE_CLASS, figures_script
 
 DOCS = Path(__file__).resolve().parent
 NOTEBOOKS = DOCS.parent / "notebooks"
@@ -42,7 +43,8 @@ nb_execution_mode = "off"  # the tutorials run under nbval in CI; the site shows
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
 myst_heading_anchors = 3
 # No widget state is saved in the notebooks, so an embedded widget would draw nothing and its
-# script would come from a CDN: show the PNG each inspector puts beside its widget instead.
+# script would come from a CDN: show what each inspector puts beside its widget instead, its
+# offline page where the notebook saved one (see "turnable figures" below), else its PNG.
 nb_ipywidgets_js = {}
 nb_mime_priority_overrides = [("html", "application/vnd.jupyter.widget-view+json", None)]
 nb_output_stderr = "remove"  # progress bars and warnings the notebooks assert on are not the lesson
@@ -128,8 +130,21 @@ def _hide_test_markers(app, doctree):
         block.replace_self(nodes.literal_block(kept, kept, **block.attributes))
 
 
+# --- turnable figures ------------------------------------------------------------------------
+# A tutorial whose shapes are generated saves its inspector's page as a figure in its output
+# (mw.renderers.offline_page = True): the page's data and its PNG, without the viewer. A page of
+# the site that holds figures gets the viewer once, inline (a module file is refused from
+# file://), and it draws every figure where its PNG was.
+
+
+def _figures_script(app, pagename, templatename, context, doctree):
+    if FIGURE_CLASS in context.get("body", ""):
+        context["body"] += figures_script()
+
+
 def setup(app):
     app.connect("builder-inited", _write_gallery)
+    app.connect("html-page-context", _figures_script)
     app.connect("autodoc-process-signature", _public_signature)
     app.connect("doctree-read", _hide_test_markers)
 

@@ -105,10 +105,21 @@ def test_the_site_has_getting_started_a_guide_the_tutorials_and_the_gallery(site
     assert "pip install mapwidget-shapes" in text
 
 
+def _outputs(notebook):
+    nb = json.loads(notebook.read_text(encoding="utf-8"))
+    return [o.get("data", {}) for c in nb["cells"] for o in c.get("outputs", [])]
+
+
+def _figures(notebook):
+    """How many outputs of a notebook hold an inspector's page as a figure (mw.renderers.offline_page)."""
+    return sum("mapwidget-figure" in "".join(d.get("text/html", "")) for d in _outputs(notebook))
+
+
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
 def test_every_tutorial_is_a_page_with_its_pictures(site, notebook):
-    nb = json.loads(notebook.read_text(encoding="utf-8"))
-    pictures = sum("image/png" in o.get("data", {}) for c in nb["cells"] for o in c.get("outputs", []))
+    outputs = _outputs(notebook)
+    # an output with HTML shows that (an inspector's figure), the others their PNG
+    pictures = sum("image/png" in d and "text/html" not in d for d in outputs)
     page = site / "tutorials" / f"{notebook.stem}.html"
     assert page.is_file(), f"{notebook.name} has no page"
     images = [src for src in _parse(page).images if "_images/" in src]
@@ -116,6 +127,17 @@ def test_every_tutorial_is_a_page_with_its_pictures(site, notebook):
     assert len(images) == pictures, (notebook.name, len(images), pictures)
     html = page.read_text(encoding="utf-8")
     assert "widget-view+json" not in html and "require.min.js" not in html
+    # each saved figure is on the page, and the viewer once, only where there are figures
+    figures = _figures(notebook)
+    assert html.count('<div class="mapwidget-figure"><script type="application/json">') == figures
+    assert html.count("mountFigures();") == (1 if figures else 0)
+    assert html.count("three.js r160") == (1 if figures else 0)
+
+
+def test_the_tutorials_with_generated_shapes_save_their_inspector_as_a_figure():
+    # the quickstart's demo and figure 3's sphere are made by the package: their pages turn
+    for stem in ("01-quickstart", "03-figure3-north-pole"):
+        assert _figures(ROOT / "notebooks" / f"{stem}.ipynb") == 1, stem
 
 
 def test_the_gallery_shows_each_of_the_papers_ten_figures_with_its_notebook(site):
@@ -228,8 +250,38 @@ def test_the_site_works_from_file_in_chromium(site):
             )
             count = page.evaluate("() => document.images.length")
             assert count > 0 or name == "index.html", f"{name} shows no picture"
+            if name.startswith("tutorials/") and _figures(ROOT / "notebooks" / f"{Path(name).stem}.ipynb"):
+                _turn_and_switch_the_figures(page, name)
             if name in ("index.html", "gallery.html", "tutorials/01-quickstart.html"):
                 page.screenshot(path=str(ARTIFACTS / (name.replace("/", "-") + ".png")), full_page=True)
         browser.close()
     assert not outside, outside[:10]
     assert not errors, errors[:10]
+
+
+def _turn_and_switch_the_figures(page, name):
+    """Every figure of a tutorial draws its shapes in place of its PNG, turns when dragged and
+    shows another picture of its menu when switched."""
+    draws = "() => [...document.querySelectorAll('.mw-figure')].map(r => Number(r.dataset.draws || 0))"
+    page.wait_for_function(f"() => ({draws})().length > 0 && ({draws})().every(n => n > 0)", timeout=60_000)
+    assert page.evaluate("() => [...document.querySelectorAll('img.mw-fallback')].every(i => i.hidden)"), name
+    figure = page.locator(".mw-figure").first
+    figure.scroll_into_view_if_needed()
+    canvas = figure.locator(".mw-view canvas").first
+    before = canvas.evaluate("c => c.toDataURL()")
+    box = canvas.bounding_box()
+    drawn = page.evaluate(draws)[0]
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(box["x"] + box["width"] / 2 + 120, box["y"] + box["height"] / 2, steps=5)
+    page.mouse.up()
+    page.wait_for_function(f"() => ({draws})()[0] > {drawn}", timeout=30_000)
+    turned = canvas.evaluate("c => c.toDataURL()")
+    assert turned != before, f"{name}: dragging did not turn the shapes"
+    menu = figure.locator("select")
+    options = menu.locator("option")
+    assert options.count() > 2, name
+    drawn = page.evaluate(draws)[0]
+    menu.select_option(index=options.count() - 1)
+    page.wait_for_function(f"() => ({draws})()[0] > {drawn}", timeout=30_000)
+    assert canvas.evaluate("c => c.toDataURL()") != turned, f"{name}: another picture drew the same"

@@ -169,3 +169,60 @@ def test_the_viewer_script_is_valid_javascript():
     script = resources.files("mapwidget.viz") / "viewer.js"
     done = subprocess.run([node, "--check", str(script)], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+# a browser where WebGL is off: every canvas refuses a WebGL context
+REFUSE_WEBGL = """const get = HTMLCanvasElement.prototype.getContext;
+HTMLCanvasElement.prototype.getContext = function (kind, ...rest) {
+  return /webgl/.test(kind) ? null : get.call(this, kind, ...rest);
+};"""
+FIGURE_DRAWS = "() => [...document.querySelectorAll('.mw-figure')].map(r => Number(r.dataset.draws || 0))"
+
+
+@pytest.mark.ui
+@pytest.mark.parametrize("webgl", [True, False], ids=["webgl", "no-webgl"])
+def test_a_page_of_two_figures_draws_each_with_one_viewer(tmp_path, webgl):
+    """Two inspectors' figures (mw.renderers.offline_page) on one page: the viewer, loaded once,
+    draws each in place of its PNG, and each figure's menu switches that figure alone. Without
+    WebGL each figure keeps its PNG."""
+    pytest.importorskip("pythreejs")
+    require_chromium()
+    from playwright.sync_api import sync_playwright
+
+    d = datasets.demo_pair(subdivisions=3)
+    source = mw.Shape(d.source.vertices, d.source.faces, name=NAME)
+    first = mw.MapInspector(source, d.target, d.map, k=10)
+    second = mw.MapInspector(d.source, d.target, np.arange(d.source.n_vertices), k=10)
+    refuse = "" if webgl else f"<script>{REFUSE_WEBGL}</script>"
+    path = tmp_path / "figures.html"
+    path.write_text(
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'>{refuse}</head><body><p>text</p>"
+        f"{first.figure_html()}<p>between</p>{second.figure_html()}{mw.viz.html.figures_script()}</body></html>",
+        encoding="utf-8",
+    )
+    with sync_playwright() as p:
+        browser = launch_chromium(p)
+        page = browser.new_page(viewport={"width": 1000, "height": 900})
+        errors, dialogs = [], []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.on("dialog", lambda dialog: (dialogs.append(dialog.message), dialog.dismiss()))
+        page.goto(path.as_uri())
+        page.wait_for_function("() => document.querySelectorAll('.mapwidget-figure[data-mounted]').length === 2")
+        if not webgl:
+            assert page.locator(".mw-figure").count() == 0
+            shown = page.eval_on_selector_all("img.mw-fallback", "els => els.map(i => !i.hidden && i.naturalWidth > 0)")
+            assert shown == [True, True]
+            browser.close()
+            assert errors == [] and dialogs == []
+            return
+        page.wait_for_function(f"() => ({FIGURE_DRAWS})().length === 2 && ({FIGURE_DRAWS})().every(n => n > 0)")
+        assert page.eval_on_selector_all("img.mw-fallback", "els => els.map(i => i.hidden)") == [True, True]
+        # no element ids: two figures on one page must not share them
+        assert page.evaluate("() => document.querySelectorAll('.mapwidget-figure [id]').length") == 0
+        assert NAME in page.locator(".mw-figure").first.text_content()
+        draws = page.evaluate(FIGURE_DRAWS)
+        page.locator(".mw-figure").nth(1).locator("select").select_option(index=3)
+        page.wait_for_function(f"() => ({FIGURE_DRAWS})()[1] > {draws[1]}")
+        assert page.evaluate(FIGURE_DRAWS)[0] == draws[0]  # the other figure did not redraw
+        browser.close()
+    assert errors == [] and dialogs == []

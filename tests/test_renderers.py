@@ -1,5 +1,6 @@
 """Renderers (issue #21): the widget, the inline page, or the picture, chosen or detected per host."""
 
+import base64
 import html
 import json
 import os
@@ -132,7 +133,8 @@ def test_html_gives_the_inspectors_page_in_its_state(host, demo):
     assert start["chart"]["selected"] == ins.selected_index == 2  # indicator 3 as set from Python
     assert "global view (XYZ colour transfer)" in labels and "regions" in labels and "score" in labels
     assert [s["id"] for s in data["shapes"]] == ["source", "target"] and data["shapes"][0]["name"] == NAME
-    np.testing.assert_allclose(start["chart"]["values"], ins.analysis.singular_values)
+    # written to 6 significant digits (what a page shows is 3; the rest would be round-off)
+    np.testing.assert_allclose(start["chart"]["values"], ins.analysis.singular_values, rtol=1e-5)
     # the page shows what the inspector paints: the colours of the current state are its colours
     np.testing.assert_array_equal(page_colours(data, start["panes"][0]), ins.source_view.colors.array)
     ins.view = "score"  # displayed again: the new state
@@ -169,3 +171,58 @@ def test_what_inline_pages_weigh(host, demo):
     # the page is three.js plus the shapes and their colours: no more than three times the library
     assert all(s == sizes[0] for s in sizes) and three < sizes[0] < 3 * three, (sizes, three)
     print(f"\none inline page of the demo inspector: {sizes[0] / 1e6:.2f} MB; five: {sum(sizes) / 1e6:.2f} MB")
+
+
+def _figure(text):
+    """The data of a figure (mapwidget.viz.html.figure) and its PNG."""
+    match = re.fullmatch(
+        r'<div class="mapwidget-figure"><script type="application/json">(.*)</script>'
+        r'<img class="mw-fallback" alt="[^"]*" src="data:image/png;base64,([A-Za-z0-9+/=]+)"></div>',
+        text,
+        re.S,
+    )
+    assert match, text[:200]
+    return json.loads(match.group(1)), base64.b64decode(match.group(2))
+
+
+@pytest.fixture
+def offline_page():
+    yield
+    mw.renderers.offline_page = False
+
+
+def test_an_output_saves_the_inspectors_page_as_a_figure_only_when_asked(host, demo, offline_page):
+    _, ins = demo
+    assert mw.renderers.offline_page is False and "text/html" not in ins._repr_mimebundle_()
+    mw.renderers.offline_page = True
+    ins.view, ins.end, ins.index = "indicators", "shrink", 2
+    for renderer in ("widget", "anywidget"):
+        mw.renderers.default = renderer
+        bundle = ins._repr_mimebundle_()
+        assert WIDGET in bundle, renderer
+        data, png = _figure(bundle["text/html"])
+        # the figure is the page's data, starting at the state shown, with the output's own PNG
+        _, page = _page({"text/html": mw.viz.html.iframe(ins.page())})
+        assert data == page and png == bundle["image/png"]
+        assert data["pictures"][data["start"]]["chart"]["selected"] == ins.selected_index
+        # without the viewer: a page of figures loads it once (figures_script)
+        assert "three.js r160" not in bundle["text/html"] and '<script type="module"' not in bundle["text/html"]
+        # a name with markup stays data: the script holds it escaped, the alt attribute quoted
+        assert "<img src=x" not in bundle["text/html"]
+    mw.renderers.default = "html"  # its own page, inline, as before
+    assert _page(ins._repr_mimebundle_())[1]["title"].startswith(NAME)
+    mw.renderers.default = "png"
+    assert "text/html" not in ins._repr_mimebundle_()
+    ins.end, ins.index = "stretch", 1
+
+
+def test_offline_page_is_true_or_false(host, offline_page):
+    with pytest.raises(ValueError, match=r"^mapwidget.renderers.offline_page must be True or False; got 'yes'$"):
+        mw.renderers.offline_page = "yes"
+    assert mw.renderers.offline_page is False
+
+
+def test_a_page_of_figures_gets_the_viewer_once():
+    script = mw.viz.html.figures_script()
+    assert script.startswith('<script type="module">') and script.endswith("mountFigures();\n</script>")
+    assert script.count("three.js r160") == 1 and mw.viz.viewer.module() in script

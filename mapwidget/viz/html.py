@@ -33,7 +33,18 @@ from .paints import frames_of, indicator_position, needs_shapes
 from .picture import Picture
 from .viewer import Shapes, cmaps_of, lut, module, picture_json, setup_json, shape_json
 
-__all__ = ["save_html", "page", "document", "page_data", "write_page", "iframe", "pair_title"]
+__all__ = [
+    "save_html",
+    "page",
+    "document",
+    "page_data",
+    "figure",
+    "figures_script",
+    "FIGURE_CLASS",
+    "write_page",
+    "iframe",
+    "pair_title",
+]
 
 
 def _b64(array: np.ndarray) -> str:
@@ -67,12 +78,44 @@ def page_data(title: str, pictures: Sequence[Picture], *, start: int = 0) -> dic
     }
 
 
+def _script_json(data: dict) -> str:
+    # JSON inside <script>: "<" escaped so that no name can close the element
+    return json.dumps(data).replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
+
+
 def document(title: str, pictures: Sequence[Picture], *, start: int = 0) -> str:
     """The HTML text of one self-contained page of ``pictures`` (see the module docstring)."""
     data = page_data(title, pictures, start=start)
-    # JSON inside <script>: "<" escaped so that no name can close the element
-    payload = json.dumps(data).replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
-    return _TEMPLATE.format(title=html.escape(title), data=payload, viewer=module())
+    return _TEMPLATE.format(title=html.escape(title), data=_script_json(data), viewer=module())
+
+
+#: The class of a figure's element (:func:`figure`), which ``viewer.js``'s ``mountFigures`` draws.
+FIGURE_CLASS = "mapwidget-figure"
+
+
+def figure(title: str, pictures: Sequence[Picture], *, start: int = 0, png: bytes | None = None) -> str:
+    """A page of ``pictures`` as one figure of a longer HTML page, without the viewer.
+
+    The figure's data (:func:`page_data`) and its PNG, in a ``<div class="mapwidget-figure">``;
+    the page that holds one or more figures loads the viewer once (:func:`figures_script`), which
+    draws each figure where the PNG was. Without the viewer, or without WebGL, the PNG shows.
+    What :attr:`mapwidget.viz.rendering.Renderers.offline_page` puts in an inspector's output,
+    and what the docs' tutorials show (``docs/conf.py``).
+    """
+    data = page_data(title, pictures, start=start)
+    img = ""
+    if png is not None:
+        img = (
+            f'<img class="mw-fallback" alt="{html.escape(title, quote=True)}" '
+            f'src="data:image/png;base64,{base64.b64encode(png).decode("ascii")}">'
+        )
+    return f'<div class="{FIGURE_CLASS}"><script type="application/json">{_script_json(data)}</script>{img}</div>'
+
+
+def figures_script() -> str:
+    """The viewer, once, for a page of figures (:func:`figure`): an inline module, so that it runs
+    from ``file://`` too (a module loaded from a file is refused there), drawing every figure."""
+    return f'<script type="module">{module()}\nmountFigures();\n</script>'
 
 
 def pair_title(source, target) -> str:

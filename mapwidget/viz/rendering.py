@@ -38,6 +38,8 @@ from __future__ import annotations
 import os
 import sys
 
+import numpy as np
+
 __all__ = ["RENDERERS", "Renderers", "renderers", "detected", "in_marimo"]
 
 #: The renderers and what each shows.
@@ -79,6 +81,27 @@ class Renderers:
 
     def __init__(self) -> None:
         self._chosen: str | None = None
+        self._offline_page = False
+
+    @property
+    def offline_page(self) -> bool:
+        """Whether a live inspector's output also holds its offline page, as one figure.
+
+        ``False`` by default. When ``True``, the output of a displayed inspector (renderers
+        ``"widget"`` and ``"anywidget"``) carries, beside the widget and its PNG, the
+        inspector's page without the viewer (``text/html``, :func:`mapwidget.viz.html.figure`):
+        its menu of pictures and both meshes. A docs build that loads the viewer once per
+        page (mapwidget's own ``docs/conf.py``) shows it turnable and switchable; elsewhere
+        its PNG shows. The meshes are then saved in the notebook, so turn it on only for
+        shapes you may publish.
+        """
+        return self._offline_page
+
+    @offline_page.setter
+    def offline_page(self, on: bool) -> None:
+        if not isinstance(on, (bool, np.bool_)):
+            raise ValueError(f"mapwidget.renderers.offline_page must be True or False; got {on!r}")
+        self._offline_page = bool(on)
 
     @property
     def default(self) -> str:

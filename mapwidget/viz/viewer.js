@@ -4,7 +4,8 @@
 // in the look of the theme (mapwidget.viz.theme.THEME).
 //
 // - createViewer(root, setup, hooks): the drawing, for any host.
-// - mountPage(data): the offline page (mapwidget.viz.html): a menu over the page's pictures.
+// - mountPage(data, root): the offline page (mapwidget.viz.html): a menu over the page's pictures.
+// - mountFigures(): every figure of a page that holds several (the docs' tutorials).
 // - render({model, el}) (the default export): the live widget (mapwidget.viz.live.LiveView, an
 //   anywidget): shapes, colours and text arrive as traits, picks and camera moves go back.
 //
@@ -469,23 +470,29 @@ export function createViewer(root, setup, hooks = {}) {
   };
 }
 
-// The offline page: the data of mapwidget.viz.html.page_data in the JSON element with id "data".
-export function mountPage(data) {
-  const root = document.body;
-  const title = element("h2", "", root);
-  title.id = "title";
+// The offline page: the data of mapwidget.viz.html.page_data (in the JSON element with id "data"),
+// drawn in `root`: the whole page (the body, whose elements get ids for the page's tests), or one
+// figure of a page that holds several (mountFigures).
+export function mountPage(data, root = document.body) {
+  const whole = root === document.body;
+  const title = element(whole ? "h2" : "div", whole ? "" : "mw-label", root);
+  if (whole) {
+    title.id = "title";
+    document.title = data.title;
+  }
   title.textContent = data.title;
-  document.title = data.title;
-  // the body is the viewer's root: its count of draws is what the page's tests wait on
-  const viewer = createViewer(root, { ...data, ids: true });
+  // the root's count of draws is what the page's tests wait on
+  const viewer = createViewer(root, { ...data, ids: whole });
   viewer.setLuts(data.luts);
   viewer.setShapes(data.shapes);
   const controls = element("div", "mw-strip", root);
-  controls.id = "controls";
   const label = element("label", "", controls);
   label.appendChild(document.createTextNode("show "));
   const menu = element("select", "", label);
-  menu.id = "which";
+  if (whole) {
+    controls.id = "controls";
+    menu.id = "which";
+  }
   element("span", "", controls).textContent = "drag to turn the shapes together, wheel to zoom";
   const groups = {};
   data.pictures.forEach((pic, i) => {
@@ -501,6 +508,26 @@ export function mountPage(data) {
   menu.addEventListener("change", () => viewer.show(data.pictures[Number(menu.value)]));
   viewer.show(data.pictures[data.start]);
   return viewer;
+}
+
+// Every figure of a page that is not drawn yet (mapwidget.viz.html.figure: the docs' tutorials): a
+// <div class="mapwidget-figure"> holding its page data in a JSON script and its PNG, which stays
+// where WebGL is missing and is hidden once the figure draws. The viewer is loaded once per page.
+export function mountFigures(scope = document) {
+  const viewers = [];
+  for (const box of scope.querySelectorAll(".mapwidget-figure:not([data-mounted])")) {
+    box.dataset.mounted = "1";
+    const data = JSON.parse(box.querySelector('script[type="application/json"]').textContent);
+    const root = element("div", "mw-figure", box);
+    try {
+      viewers.push(mountPage(data, root));
+      for (const img of box.querySelectorAll("img.mw-fallback")) img.hidden = true;
+    } catch (error) {
+      root.remove(); // no WebGL here: the PNG stays
+      console.warn("mapwidget: a figure is shown as its PNG:", error);
+    }
+  }
+  return viewers;
 }
 
 // The live widget (anywidget): the traits of mapwidget.viz.live.LiveView.

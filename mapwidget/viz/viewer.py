@@ -117,12 +117,18 @@ def cmaps_of(picture: Picture) -> set[str]:
     return found | {c["cmap"] for c in (_pane_colours(p)[1] for p in picture.panes) if "cmap" in c}
 
 
+def _shown(x) -> float:
+    # a number the viewer only writes out (to 3 digits) or plots: 6 significant digits, so that a
+    # saved page does not change with round-off (BLAS threads) in the last bits
+    return float(f"{float(x):.6g}")
+
+
 def _chart(chart: Chart | None) -> dict | None:
     if chart is None:
         return None
     return {
         "kind": chart.kind,
-        "values": [float(x) for x in chart.values],
+        "values": [_shown(x) for x in chart.values],
         "selected": None if chart.selected is None else int(chart.selected),
         "title": chart.title,
         "xlabel": chart.xlabel,
@@ -186,7 +192,7 @@ def picture_json(picture: Picture, shape_of: Callable[[Pane], str], encode: Call
     index = {pane.id: i for i, pane in enumerate(picture.panes)}
     bar: dict[str, Any] = {"label": picture.bar.label}
     if picture.bar.scaled and picture.bar.range is not None:
-        bar.update(cmap=picture.bar.cmap, lo=float(picture.bar.range[0]), hi=float(picture.bar.range[1]))
+        bar.update(cmap=picture.bar.cmap, lo=_shown(picture.bar.range[0]), hi=_shown(picture.bar.range[1]))
     return {
         "title": picture.title,
         "group": picture.group,

@@ -27,6 +27,7 @@ from ..axes import UP_CHOICES
 from .colors import hex_colour
 from .deps import require
 from .html import document, iframe, write_page
+from .html import figure as page_figure
 from .live import LiveView
 from .mpl import figure
 from .paints import PATTERN_RANGE
@@ -269,10 +270,14 @@ class Inspector:
         live = renderer in ("widget", "anywidget")
         # the ipywidgets view: super() is the widget class this is mixed into
         bundle = dict(super()._repr_mimebundle_(**kwargs) or {}) if live else {}  # type: ignore[misc]
-        if renderer == "html":
-            bundle["text/html"] = iframe(self.page(), height=self.page_height)
         bundle["text/plain"] = repr(self)
         bundle["image/png"] = self.snapshot_png()
+        if renderer == "html":
+            bundle["text/html"] = iframe(self.page(), height=self.page_height)
+        elif live and renderers.offline_page:
+            # the page's data beside the widget, for a docs build that adds the viewer once
+            # per page (the meshes are then saved in the notebook: an opt-in)
+            bundle["text/html"] = self.figure_html(png=bundle["image/png"])
         return bundle
 
     #: Height of the inline page of the "html" renderer, in pixels.
@@ -337,19 +342,30 @@ class Inspector:
 
         def page_title(self) -> str: ...
 
-    def page(self, n_functions: int | None = None) -> str:
-        """The inspector as one self-contained, offline HTML page: the pictures of its menu
-        (:meth:`menu`, with ``n_functions`` from each end where given), starting at the one shown now."""
+    def _page_pictures(self, n_functions: int | None = None) -> tuple[list[Picture], int]:
+        """The pictures of the menu (:meth:`menu`, ``n_functions`` from each end where given) and
+        the position of the one shown now (appended when the menu does not hold it)."""
         menu = self.menu() if n_functions is None else self.menu(n_functions)
         pictures = [self.picture(**entry) for entry in menu]
         current = self.picture()
         keys = [(p.view, p.title) for p in pictures]
         if (current.view, current.title) in keys:
-            start = keys.index((current.view, current.title))
-        else:
-            pictures.append(current)
-            start = len(pictures) - 1
+            return pictures, keys.index((current.view, current.title))
+        return [*pictures, current], len(pictures)
+
+    def page(self, n_functions: int | None = None) -> str:
+        """The inspector as one self-contained, offline HTML page: the pictures of its menu
+        (:meth:`menu`, with ``n_functions`` from each end where given), starting at the one shown now."""
+        pictures, start = self._page_pictures(n_functions)
         return document(self.page_title(), pictures, start=start)
+
+    def figure_html(self, n_functions: int | None = None, *, png: bytes | None = None) -> str:
+        """The inspector's page as one figure of a longer page, without the viewer, with its PNG
+        (``png``, default :meth:`snapshot_png`; :func:`mapwidget.viz.html.figure`): what
+        ``mw.renderers.offline_page`` adds to an output."""
+        pictures, start = self._page_pictures(n_functions)
+        png = self.snapshot_png() if png is None else png
+        return page_figure(self.page_title(), pictures, start=start, png=png)
 
     def save_html(self, path, n_functions: int | None = None):
         """Write :meth:`page` to one self-contained, offline HTML file (its folder must exist)."""
