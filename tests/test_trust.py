@@ -56,6 +56,29 @@ def test_a_half_turn_is_called_turned_with_what_it_swaps(axis, swapped):
     assert not ident.turned and ident.turn < 1
 
 
+def _overlap(a, b) -> bool:
+    return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
+
+
+def test_the_diagnosis_figure_of_a_half_turn_says_it_once_and_clear_of_the_panels():
+    import matplotlib.pyplot as plt
+
+    figure = figure_on_legs()
+    t = _turned_map(figure, Rotation.from_euler("y", 180, degrees=True).as_matrix())
+    d = mw.diagnose_map(figure, figure, t, k=10)
+    fig = mw.plot_diagnosis(d)
+    try:
+        title = fig._suptitle
+        assert title.get_text().count("front and back swapped") == 1, title.get_text()
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        box = title.get_window_extent(renderer)
+        panels = [ax.title.get_window_extent(renderer) for ax in fig.axes if ax.title.get_text()]
+        assert panels and not any(_overlap(box, p) for p in panels)
+    finally:
+        plt.close(fig)
+
+
 def test_between_files_written_in_other_frames_no_turn_is_claimed():
     """The same figure written z-up (a correct map turns it 90°), or turned 180° about (0, 1, 1) so that
     its file's up is z (a correct map turns it 180°): the files share no frame, nothing is claimed."""

@@ -451,9 +451,16 @@ def plot_diagnosis(
     source_azim, target_azim = azimuths(score.panes, [p.frame for p in score.panes], elev, azim)
     panes = [score.pane("source"), *regions.panes]
     n_panels = 3 + (t_true is not None)
-    fig = plt.figure(figsize=(3.4 * n_panels, 4.4))
+    # the summary says a half turn (TURNED: ...): the picture's note of it is not said again
+    fit = subject.frames.orientation
+    notes = [n for n in score.notes if not (d.turned and fit is not None and n == fit.describe_turn())]
+    # the title's lines (the summary, then each note) above the panels' own two-line titles:
+    # the figure grows by a line per note, so that no note runs into a panel's title
+    height = 4.4 + 0.15 * len(notes)
+    fig = plt.figure(figsize=(3.4 * n_panels, height))
     lines = [(t, None) for t in regions.readout] + [(text, rgb) for text, rgb in regions.legend[:shown]]
-    fig.subplots_adjust(left=0, right=1, top=0.86, bottom=0.13 + 0.03 * len(lines), wspace=0.02)
+    top = 1 - (0.14 * 4.4 + 0.15 * len(notes)) / height
+    fig.subplots_adjust(left=0, right=1, top=top, bottom=(0.13 + 0.03 * len(lines)) * 4.4 / height, wspace=0.02)
     axes = []
     for i, (pane, side) in enumerate(zip(panes, (source_azim, source_azim, target_azim))):
         axes.append(fig.add_subplot(1, n_panels, i + 1, projection="3d"))
@@ -464,7 +471,8 @@ def plot_diagnosis(
     fig.colorbar(sm, ax=axes[0], orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="score")
     for i, (text, rgb) in enumerate(reversed(lines)):
         colour = "0.1" if rgb is None else hex_colour(rgb)
-        fig.text(0.01, 0.0 + i * 0.03, plain(("■ " if rgb is not None else "") + text), fontsize=7, color=colour)
+        y = i * 0.03 * 4.4 / height
+        fig.text(0.01, y, plain(("■ " if rgb is not None else "") + text), fontsize=7, color=colour)
     if t_true is not None:
         err, idx = truth_errors(d, t_true, mask) if curve is None else (curve.errors, curve.vertices)
         _truth_panel(
@@ -479,7 +487,7 @@ def plot_diagnosis(
             source_azim,
             score.panes[0].frame,
         )
-    fig.suptitle(plain(d.summary() + ("\n" + "\n".join(score.notes) if score.notes else "")), fontsize=9)
+    fig.suptitle(plain("\n".join([d.summary(), *notes])), fontsize=9)
     return _save(fig, path, dpi)
 
 
