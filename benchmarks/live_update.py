@@ -30,7 +30,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "tests"))
 
-from helpers import KERNEL_IDLE_JS, launch_chromium, start_jupyter, stop_jupyter  # noqa: E402
+from helpers import KERNEL_IDLE_JS, RUN_JS, launch_chromium, start_jupyter, stop_jupyter  # noqa: E402
 
 #: In the page: send ``code`` to the kernel, then, frame by frame, look at the canvases until every
 #: one of them differs from how it looked before; the milliseconds that took.
@@ -52,14 +52,6 @@ TIMED_JS = """async ([code, ids]) => {
     }
 }"""
 
-RUN_JS = """async (code) => {
-    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
-    const future = kernel.requestExecute({ code });
-    let out = "";
-    future.onIOPub = (msg) => { if (msg.header.msg_type === "stream") out += msg.content.text; };
-    await future.done;
-    return out;
-}"""
 
 SETUP = {
     "demo": "from mapwidget import datasets\nd = datasets.demo_pair()\nM, N, t = d.source, d.target, d.map\n",

@@ -294,6 +294,17 @@ KERNEL_IDLE_JS = """() => {
 }"""
 
 
+#: JavaScript: run code in the current notebook's kernel (JupyterLab, Notebook 7) and return what it printed.
+RUN_JS = """async (code) => {
+    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+    const future = kernel.requestExecute({ code });
+    let out = "";
+    future.onIOPub = (msg) => { if (msg.header.msg_type === "stream") out += msg.content.text; };
+    await future.done;
+    return out;
+}"""
+
+
 #: CSS selector of the notebook under test in a reused JupyterLab page (:func:`open_in_lab`).
 UNDER_TEST = "[data-under-test]"
 

@@ -22,6 +22,7 @@ import pytest
 
 from helpers import (
     KERNEL_IDLE_JS,
+    RUN_JS,
     launch_chromium,
     png_array,
     require_chromium,
@@ -44,15 +45,6 @@ SETUP = (
     "print(mw.renderers.default)\n"
     "w"
 )
-#: JavaScript: run code in the current notebook's kernel and return what it printed.
-RUN_JS = """async (code) => {
-    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
-    const future = kernel.requestExecute({ code });
-    let out = "";
-    future.onIOPub = (msg) => { if (msg.header.msg_type === "stream") out += msg.content.text; };
-    await future.done;
-    return out;
-}"""
 
 
 #: What the front ends and the GL driver say on every page, widgets or not: not ours. Notebook 7.6

@@ -313,33 +313,25 @@ def _region_legend(d: MapDiagnosis) -> list[tuple[str, np.ndarray]]:
     ]
 
 
-def _regions(s: Subject, sel: Selection) -> Picture:
-    d = _diagnosed(s)
-    return _picture(
-        s,
-        sel,
-        regions_paint(d),
-        title="regions",
-        view="regions",
-        readout=_diagnosis_lines(s, sel, d),
-        computed=("diagnosis",),
-        legend=_region_legend(d),
-    )
+def _diagnosis_view(name: str, paint: Callable[[MapDiagnosis], Paint]) -> Callable[[Subject, Selection], Picture]:
+    """The picture of a view of the diagnosis (``"regions"``, ``"score"``): ``paint`` of it, with its
+    lines and the regions' legend. The score keeps its own range (0 to twice the region level and
+    more): ``color_range`` fixes the indicators'."""
 
+    def picture(s: Subject, sel: Selection) -> Picture:
+        d = _diagnosed(s)
+        return _picture(
+            s,
+            sel,
+            paint(d),
+            title=name,
+            view=name,
+            readout=_diagnosis_lines(s, sel, d),
+            computed=("diagnosis",),
+            legend=_region_legend(d),
+        )
 
-def _score(s: Subject, sel: Selection) -> Picture:
-    d = _diagnosed(s)
-    # the score has its own range (0 to twice the region level and more): color_range fixes the indicators'
-    return _picture(
-        s,
-        sel,
-        score_paint(d),
-        title="score",
-        view="score",
-        readout=_diagnosis_lines(s, sel, d),
-        computed=("diagnosis",),
-        legend=_region_legend(d),
-    )
+    return picture
 
 
 def _texture(s: Subject, sel: Selection) -> Picture:
@@ -434,13 +426,13 @@ VIEWS: dict[str, View] = {
             "regions",
             "diagnosis regions on M, their images on N in the same colours",
             frozenset({"diagnosis"}),
-            _regions,
+            _diagnosis_view("regions", regions_paint),
         ),
         View(
             "score",
             "the diagnosis score on M; on N the mean score of the vertices mapped there",
             frozenset({"diagnosis"}),
-            _score,
+            _diagnosis_view("score", score_paint),
             measures="diagnosis score",
             # every map's score on one scale: the sources' scores decide it
             joint_range=lambda pictures, sel: score_range(
