@@ -326,10 +326,23 @@ def _drag(pg, canvas, dx=90, dy=10):
     handled(pg, drag)
 
 
+def _canvas_only(shot):
+    """A canvas's screenshot without the page around it: at a fractional offset the screenshot
+    takes one more row or column of the page, above or below, left or right; the page is white
+    (255) where the canvas's background is not."""
+    page = np.all(shot == 255, axis=2)
+    for axis, size in ((0, CANVAS[1]), (1, CANVAS[0])):
+        while shot.shape[axis] > size:
+            first = page.take(0, axis=axis).all()
+            keep = slice(1, None) if first else slice(None, -1)
+            shot = shot[keep] if axis == 0 else shot[:, keep]
+            page = page[keep] if axis == 0 else page[:, keep]
+    return shot
+
+
 def _edges_touched(shot, band=2):
     """The canvas edges (top, bottom, left, right) that shape pixels reach."""
-    # the screenshot of a canvas at a fractional offset can take one row of the page below it
-    m = _shape_mask(shot)[: CANVAS[1], : CANVAS[0]]
+    m = _shape_mask(_canvas_only(shot))
     edges = {"top": m[:band], "bottom": m[-band:], "left": m[:, :band], "right": m[:, -band:]}
     return [name for name, strip in edges.items() if strip.any()]
 
