@@ -328,15 +328,17 @@ def _drag(pg, canvas, dx=90, dy=10):
 
 def _canvas_only(shot):
     """A canvas's screenshot without the page around it: at a fractional offset the screenshot
-    takes one more row or column of the page, above or below, left or right; the page is white
-    (255) where the canvas's background is not."""
-    page = np.all(shot == 255, axis=2)
+    takes one more row or column of the page, on either side. Of the first and the last row (or
+    column) the one with fewer pixels of the canvas's background goes: a framed shape leaves the
+    canvas's edges background, and the page beside it (white in JupyterLab, a grey border in
+    Notebook 7) is not."""
+    background = np.median(np.array([shot[5, 5], shot[5, -6], shot[-6, 5], shot[-6, -6]]), axis=0)
+    canvas = np.abs(shot - background).sum(axis=2) <= 30
     for axis, size in ((0, CANVAS[1]), (1, CANVAS[0])):
         while shot.shape[axis] > size:
-            first = page.take(0, axis=axis).all()
-            keep = slice(1, None) if first else slice(None, -1)
-            shot = shot[keep] if axis == 0 else shot[:, keep]
-            page = page[keep] if axis == 0 else page[:, keep]
+            first, last = canvas.take(0, axis=axis).mean(), canvas.take(-1, axis=axis).mean()
+            keep = slice(1, None) if first < last else slice(None, -1)
+            shot, canvas = (shot[keep], canvas[keep]) if axis == 0 else (shot[:, keep], canvas[:, keep])
     return shot
 
 
