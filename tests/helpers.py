@@ -414,6 +414,13 @@ def page_colours(data, pane):
     return table[raw]
 
 
+def centre_in_view(locator):
+    """Scroll ``locator`` to the middle of the window. A screenshot of an element scrolled
+    only "into view" can lie at the window's top edge, under a sticky toolbar's shadow
+    (Notebook 7 draws one over the first rows), which reads as shape pixels there."""
+    locator.evaluate("e => e.scrollIntoView({block: 'center', inline: 'nearest'})")
+
+
 def png_array(png_bytes):
     """(h, w, 3) float array of a PNG (a screenshot)."""
     import io

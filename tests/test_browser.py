@@ -16,6 +16,7 @@ import pytest
 
 from helpers import (
     KERNEL_IDLE_JS,
+    centre_in_view,
     handled,
     launch_chromium,
     png_array,
@@ -185,7 +186,7 @@ def _snap(canvases, names, out):
     shots = []
     for i, name in enumerate(names):
         c = canvases.nth(i)
-        c.scroll_into_view_if_needed()
+        centre_in_view(c)
         shots.append(png_array(c.screenshot(path=str(out / f"{name}.png"))))
     return shots
 
@@ -355,7 +356,7 @@ def test_shapes_stay_in_their_canvases_whichever_way_they_are_turned(page):
     an edge of either canvas, and both shapes are still seen."""
     _, pg, _, out, _ = page
     canvases = _canvases(pg)
-    canvases.nth(0).scroll_into_view_if_needed()
+    centre_in_view(canvases.nth(0))
     shots = _shots(pg, out, "framed-start")
     for i, (dx, dy) in enumerate([(0, 0), (160, 0), (0, 140), (-220, 70), (90, -220)]):
         if dx or dy:
@@ -371,7 +372,7 @@ def test_shapes_stay_in_their_canvases_whichever_way_they_are_turned(page):
 def test_linked_cameras_move_together_and_unlink(page):
     _, pg, _, out, _ = page
     canvases = _canvases(pg)
-    canvases.nth(0).scroll_into_view_if_needed()
+    centre_in_view(canvases.nth(0))
     before = _shots(pg, out, "before-drag")
     _drag(pg, canvases.nth(0))
     after = _shots(pg, out, "linked-drag")

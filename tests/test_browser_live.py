@@ -23,6 +23,7 @@ import pytest
 from helpers import (
     KERNEL_IDLE_JS,
     RUN_JS,
+    centre_in_view,
     launch_chromium,
     png_array,
     require_chromium,
@@ -108,7 +109,7 @@ def _shots(page, out, tag):
     canvases = page.locator(CANVASES)
     shots = []
     for i, side in enumerate(("source", "target")):
-        canvases.nth(i).scroll_into_view_if_needed()
+        centre_in_view(canvases.nth(i))
         shots.append(png_array(canvases.nth(i).screenshot(path=str(out / f"{tag}-{side}.png"))))
     return shots
 
