@@ -41,12 +41,14 @@ fi
 # on two cores made every test 2-3 times slower); in their run every tutorial
 # runs once, in a browser (tests/test_browser_notebooks.py), which compares its
 # checked cells with the committed ones as nbval does. nbval then runs the tutorials
-# alone, with two threads, on the bases the first run solved and kept in one cache
-# for both (MAPWIDGET_TEST_CACHE). That the bases themselves come out the same under
+# with two threads, on the bases the first run solved and kept in one cache for both
+# (MAPWIDGET_TEST_CACHE), one notebook per worker at a time (--dist loadfile keeps a
+# notebook's cells on one kernel): 84 s against 126 s one after another, with the
+# cache warm; most of a tutorial's time there is Python, not BLAS. That the bases themselves come out the same under
 # one and two threads is tested where they are solved
 # (tests/test_solvers.py::test_bases_are_the_same_under_one_and_two_blas_threads).
 MAPWIDGET_TEST_CACHE="$(mktemp -d "${TMPDIR:-/tmp}/mapwidget-test-cache-XXXXXX")"
 export MAPWIDGET_TEST_CACHE
 trap 'rm -rf "$MAPWIDGET_TEST_CACHE"' EXIT
 threads 1 python -m pytest tests -n 2 --dist loadgroup --no-loadscope-reorder --durations=25
-threads 2 python -m pytest notebooks --durations=10
+threads 2 python -m pytest notebooks -n 2 --dist loadfile --durations=10

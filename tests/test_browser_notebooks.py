@@ -178,7 +178,14 @@ def _drawn(page, canvas, timeout=30.0):
 
 
 @pytest.mark.parametrize(
-    "server, path", [(FRONT_END[p], p) for p in NOTEBOOKS], indirect=["server"], ids=lambda x: getattr(x, "stem", x)
+    "server, path",
+    [(FRONT_END[p], p) for p in NOTEBOOKS],
+    indirect=["server"],
+    ids=lambda x: getattr(x, "stem", x),
+    # module scope: one server (and one JupyterLab page) per front end for all the notebooks;
+    # a parametrization with one indirect name of two is function-scoped by default, and then
+    # each notebook started and stopped its own server (10-18 s each)
+    scope="module",
 )
 def test_notebook_runs_clean_in_the_browser(server, context, lab, path):
     front_end, base, _ = server

@@ -79,7 +79,14 @@ def lab(server, context):
 
 
 @pytest.mark.parametrize(
-    "server, path", [(FRONT_END[p], p) for p in NOTEBOOKS], indirect=["server"], ids=lambda x: getattr(x, "stem", x)
+    "server, path",
+    [(FRONT_END[p], p) for p in NOTEBOOKS],
+    indirect=["server"],
+    ids=lambda x: getattr(x, "stem", x),
+    # module scope: one server (and one JupyterLab page) per front end for all the notebooks;
+    # a parametrization with one indirect name of two is function-scoped by default, and then
+    # each notebook started and stopped its own server (10-18 s each)
+    scope="module",
 )
 def test_committed_notebook_shows_its_pictures_unrun(server, context, lab, path):
     front_end, base = server
