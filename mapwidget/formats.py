@@ -77,6 +77,17 @@ def _fan(polys):
     return np.asarray(tris, dtype=np.int64).reshape(-1, 3), n_split
 
 
+def _refuse_non_finite(path, verts, line_numbers, texts):
+    """The first vertex with a NaN or infinite coordinate, named by its line; checked once for
+    the whole array (a check per line made reading a 50k-vertex file several times slower)."""
+    bad = np.flatnonzero(~np.isfinite(verts).all(axis=1))
+    if bad.size:
+        i = int(bad[0])
+        raise _fail(
+            path, line_numbers[i], f"vertex {i} has NaN or infinite coordinates ({texts[i][:60]!r}); repair them first"
+        )
+
+
 def _read_off(path):
     lines = _content_lines(path)
     if not lines:
@@ -115,8 +126,7 @@ def _read_off(path):
             verts[i] = [float(parts[0]), float(parts[1]), float(parts[2])]
         except (ValueError, IndexError):
             raise _fail(path, no, f"vertex {i}: expected three numbers, found {text[:60]!r}") from None
-        if not np.all(np.isfinite(verts[i])):
-            raise _fail(path, no, f"vertex {i} has NaN or infinite coordinates ({text[:60]!r}); repair them first")
+    _refuse_non_finite(path, verts, [no for no, _ in body[:nv]], [text for _, text in body[:nv]])
     polys = []
     for i in range(nf):
         no, text = body[nv + i]
@@ -147,12 +157,6 @@ def _read_obj(path):
                 verts.append((float(parts[1]), float(parts[2]), float(parts[3])))
             except (ValueError, IndexError):
                 raise _fail(path, no, f"expected 'v x y z', found {text[:60]!r}") from None
-            if not np.all(np.isfinite(verts[-1])):
-                raise _fail(
-                    path,
-                    no,
-                    f"vertex {len(verts) - 1} has NaN or infinite coordinates ({text[:60]!r}); repair them first",
-                )
         elif tag == "f":
             idx = []
             for tok in parts[1:]:
@@ -176,7 +180,10 @@ def _read_obj(path):
         raise _fail(path, None, "no vertices ('v' lines) found; is this an OBJ mesh?")
     if not polys:
         raise _fail(path, None, "no faces ('f' lines) found; mapwidget needs a triangle mesh, not a point cloud")
-    return np.asarray(verts), polys
+    verts = np.asarray(verts)
+    v_lines = [(no, text) for no, text in lines if text.split()[0] == "v"]
+    _refuse_non_finite(path, verts, [no for no, _ in v_lines], [text for _, text in v_lines])
+    return verts, polys
 
 
 def as_shape(obj: object, role: str = "shape") -> Shape:

@@ -77,7 +77,10 @@ def test_every_real_map_read_with_its_own_base_passes(data):
             stem = path.stem
             cut = stem.index("_8_", 1) + 1 if stem.startswith("8_") else stem.index("_") + 1
             names = stem[: cut - 1], stem[cut:]
-            pair = [shapes.setdefault(n, mw.load_shape(folder / f"{n}.off")) for n in names]
+            for n in names:
+                if n not in shapes:  # each mesh read once (setdefault would read it for every map)
+                    shapes[n] = mw.load_shape(folder / f"{n}.off")
+            pair = [shapes[n] for n in names]
             t = mw.load_map(path, base=base, source=pair[0], target=pair[1])
             assert t.size == pair[0].n_vertices
             seen += 1

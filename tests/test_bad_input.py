@@ -363,6 +363,18 @@ def test_truncated_off_names_file_and_line(tmp_path):
         mw.load_shape(p)
 
 
+def test_a_nan_vertex_in_a_file_is_named_by_its_line(tmp_path):
+    # the line counts comments and blank lines, so it is not the vertex index plus a constant
+    p = tmp_path / "nan.off"
+    p.write_text("OFF\n# made by hand\n3 1 0\n0 0 0\n\n1 nan 0\n0 1 0\n3 0 1 2\n")
+    with pytest.raises(ValueError, match=r"nan.off, line 6: vertex 1 has NaN or infinite coordinates \('1 nan 0'\)"):
+        mw.load_shape(p)
+    p = tmp_path / "inf.obj"
+    p.write_text("# made by hand\nv 0 0 0\nvn 0 0 1\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n")
+    with pytest.raises(ValueError, match=r"inf.obj, line 5: vertex 2 has NaN or infinite coordinates \('v 0 inf 0'\)"):
+        mw.load_shape(p)
+
+
 def test_broken_obj_and_ply(tmp_path):
     p = tmp_path / "bad.obj"
     p.write_text("v 0 0 0\nv 1 0 0\nf 1 2 3\n")
