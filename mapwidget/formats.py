@@ -180,10 +180,10 @@ def _read_obj(path):
         raise _fail(path, None, "no vertices ('v' lines) found; is this an OBJ mesh?")
     if not polys:
         raise _fail(path, None, "no faces ('f' lines) found; mapwidget needs a triangle mesh, not a point cloud")
-    verts = np.asarray(verts)
+    points = np.asarray(verts)
     v_lines = [(no, text) for no, text in lines if text.split()[0] == "v"]
-    _refuse_non_finite(path, verts, [no for no, _ in v_lines], [text for _, text in v_lines])
-    return verts, polys
+    _refuse_non_finite(path, points, [no for no, _ in v_lines], [text for _, text in v_lines])
+    return points, polys
 
 
 def as_shape(obj: object, role: str = "shape") -> Shape:

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install what the tests need, then run them (README's second command; .ci/run runs it too).
 #
-#   bash scripts/test.sh            everything: tests/ on two workers with BLAS on 1 thread
+#   bash scripts/test.sh            everything: tests/ on three workers with BLAS on 1 thread
 #                                   each (the tutorials in a browser), then the tutorials under
 #                                   nbval on 2 threads
 #   bash scripts/test.sh ARGS...    one pytest run with ARGS (e.g. tests/test_io.py -x)
@@ -30,10 +30,12 @@ if [ "$#" -gt 0 ]; then
     python -m pytest "$@"
     exit
 fi
-# Two workers (pytest-xdist): one test file per group, each browser module once per
-# front end, the longest groups handed out first (--no-loadscope-reorder keeps the
-# order conftest gives them). A third worker was tried and the run was no faster
-# (22.8 minutes in all): the browsers and kernels then compete for the two cores.
+# Three workers (pytest-xdist) on the two cores: one test file per group, each browser
+# module once per front end, the longest groups handed out first (--no-loadscope-reorder
+# keeps the order conftest gives them). Much of a browser test is waiting (a page, a
+# kernel, a server, the package index), so a third worker fills the cores: `pytest
+# tests` took 12:02 on three workers and 14:57 on two, same commit, same day. (An
+# earlier try, when each tutorial still started its own Jupyter server, was no faster.)
 # The slowest tests are listed at the end of each run.
 # A checked output that depends on the BLAS thread count must fail here, not on
 # someone else's machine: the tutorials' checked cells are compared under both
@@ -50,5 +52,5 @@ fi
 MAPWIDGET_TEST_CACHE="$(mktemp -d "${TMPDIR:-/tmp}/mapwidget-test-cache-XXXXXX")"
 export MAPWIDGET_TEST_CACHE
 trap 'rm -rf "$MAPWIDGET_TEST_CACHE"' EXIT
-threads 1 python -m pytest tests -n 2 --dist loadgroup --no-loadscope-reorder --durations=25
+threads 1 python -m pytest tests -n 3 --dist loadgroup --no-loadscope-reorder --durations=25
 threads 2 python -m pytest notebooks -n 2 --dist loadfile --durations=10

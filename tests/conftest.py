@@ -14,7 +14,7 @@ import tempfile
 os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 
 
-#: Groups that take longest on two workers (``--durations`` of scripts/test.sh's run; at
+#: Groups that take longest on the workers (``--durations`` of scripts/test.sh's run; at
 #: 64d24f5: the tutorials in the browser about 160 s per front end, a fresh venv with the
 #: lowest dependencies 75 s, Binder's 57 s; then the widget and unrun-notebook browser
 #: modules), in the order they are handed out. scripts/test.sh passes
