@@ -14,31 +14,41 @@ import tempfile
 os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 
 
-#: Groups that take longest on the workers (``--durations`` of scripts/test.sh's run; at
-#: 64d24f5: the tutorials in the browser about 160 s per front end, a fresh venv with the
-#: lowest dependencies 75 s, Binder's 57 s; then the widget and unrun-notebook browser
-#: modules), in the order they are handed out. scripts/test.sh passes
-#: ``--no-loadscope-reorder``, so the groups go to the workers in collection order, and
-#: these come first: handed out last (xdist orders by number of tests otherwise, and these
-#: have one or a few), one worker ran them alone for the run's last ~130 s while the other
-#: sat idle.
+#: The groups, longest first, in the order they are handed out (the longest-processing-time
+#: rule: a long group handed out last keeps one worker busy while the others sit idle).
+#: scripts/test.sh passes ``--no-loadscope-reorder``, so the groups go to the workers in
+#: collection order, and these come first; the rest follow in file order (each under 20 s).
+#: Seconds of one run on two workers (``--durations=0``, 18:28 in all, before the tutorials
+#: shared one server per front end, which took some 50 s off each tutorial group and 40-60 s
+#: off each unrun-notebook group; the figures in brackets are after): the tutorials in the
+#: browser 320 and 288 [about 240 and 230], the widget tests 144 and 125, the lowest
+#: dependencies 116, the tutorials without data 110, Binder 82, the answers 95 [75], the docs
+#: 75, the unrun notebooks 124 and 95 [about 60 and 45], pair views 46, the wheel 39, the live
+#: view 39 and 37, the command line 33, marimo 33, the real pairs 31, the html renderer 25,
+#: trust 25, the solvers 23, evaluation 21.
 LONGEST_FIRST = (
     "tests/test_browser_notebooks.py:lab",
     "tests/test_browser_notebooks.py:notebook",
-    "tests/test_browser.py:notebook",
     "tests/test_browser.py:lab",
-    "tests/test_browser_live.py:lab",
-    "tests/test_browser_live.py:notebook",
-    "tests/test_browser_marimo.py",
-    "tests/test_browser_static.py:notebook",
+    "tests/test_browser.py:notebook",
     "tests/test_lower_bounds.py",
     "tests/test_notebooks.py",
-    "tests/test_answers.py",
-    "tests/test_browser_static.py:lab",
-    "tests/test_docs.py",
     "tests/test_binder.py",
+    "tests/test_answers.py",
+    "tests/test_docs.py",
+    "tests/test_browser_static.py:notebook",
+    "tests/test_pair_views.py",
+    "tests/test_browser_static.py:lab",
     "tests/test_wheel.py",
+    "tests/test_browser_live.py:lab",
+    "tests/test_browser_live.py:notebook",
+    "tests/test_cli.py",
+    "tests/test_browser_marimo.py",
     "tests/test_real_world.py",
+    "tests/test_browser_renderer.py",
+    "tests/test_trust.py",
+    "tests/test_solvers.py",
+    "tests/test_evaluation.py",
 )
 
 
