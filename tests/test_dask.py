@@ -19,7 +19,7 @@ def test_collection_on_a_dask_cluster_matches_one_process(tmp_path, monkeypatch)
     maps = [np.arange(target.n_vertices)] * 3
     local = mw.analyze_collection(sources, target, maps, k=20, k_source=80, n_jobs=1)
     with (
-        distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
+        distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster,
         distributed.Client(cluster) as client,
     ):
         with joblib.parallel_config(backend="dask"):

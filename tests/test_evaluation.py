@@ -302,7 +302,7 @@ def test_evaluate_in_parallel_and_on_dask_gives_the_same_rows(dataset):
     distributed = pytest.importorskip("distributed", reason="the test extra installs distributed")
     local, _ = mw.evaluate(dataset / "pairs.csv", k=15)
     jobs, _ = mw.evaluate(dataset / "pairs.csv", k=15, n_jobs=2)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as c:
         from mapwidget import cli
 
         out = dataset / "dask"
