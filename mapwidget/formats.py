@@ -77,15 +77,15 @@ def _fan(polys):
     return np.asarray(tris, dtype=np.int64).reshape(-1, 3), n_split
 
 
-def _refuse_non_finite(path, verts, line_numbers, texts):
-    """The first vertex with a NaN or infinite coordinate, named by its line; checked once for
-    the whole array (a check per line made reading a 50k-vertex file several times slower)."""
+def _refuse_non_finite(path, verts, lines):
+    """The first vertex with a NaN or infinite coordinate, named by its line (``lines[i]`` is
+    vertex i's ``(line_number, text)``); checked once for the whole array (a check per line made
+    reading a 50k-vertex file several times slower)."""
     bad = np.flatnonzero(~np.isfinite(verts).all(axis=1))
     if bad.size:
         i = int(bad[0])
-        raise _fail(
-            path, line_numbers[i], f"vertex {i} has NaN or infinite coordinates ({texts[i][:60]!r}); repair them first"
-        )
+        no, text = lines[i]
+        raise _fail(path, no, f"vertex {i} has NaN or infinite coordinates ({text[:60]!r}); repair them first")
 
 
 def _read_off(path):
@@ -126,7 +126,7 @@ def _read_off(path):
             verts[i] = [float(parts[0]), float(parts[1]), float(parts[2])]
         except (ValueError, IndexError):
             raise _fail(path, no, f"vertex {i}: expected three numbers, found {text[:60]!r}") from None
-    _refuse_non_finite(path, verts, [no for no, _ in body[:nv]], [text for _, text in body[:nv]])
+    _refuse_non_finite(path, verts, body)  # the vertices' lines come first
     polys = []
     for i in range(nf):
         no, text = body[nv + i]
@@ -147,6 +147,7 @@ def _read_off(path):
 
 def _read_obj(path):
     verts = []
+    v_lines = []  # each vertex's (line number, text), for the message naming a bad one
     polys = []
     lines = _content_lines(path)
     for no, text in lines:
@@ -155,6 +156,7 @@ def _read_obj(path):
         if tag == "v":
             try:
                 verts.append((float(parts[1]), float(parts[2]), float(parts[3])))
+                v_lines.append((no, text))
             except (ValueError, IndexError):
                 raise _fail(path, no, f"expected 'v x y z', found {text[:60]!r}") from None
         elif tag == "f":
@@ -181,8 +183,7 @@ def _read_obj(path):
     if not polys:
         raise _fail(path, None, "no faces ('f' lines) found; mapwidget needs a triangle mesh, not a point cloud")
     points = np.asarray(verts)
-    v_lines = [(no, text) for no, text in lines if text.split()[0] == "v"]
-    _refuse_non_finite(path, points, [no for no, _ in v_lines], [text for _, text in v_lines])
+    _refuse_non_finite(path, points, v_lines)
     return points, polys
 
 
