@@ -456,11 +456,12 @@ def plot_diagnosis(
     notes = [n for n in score.notes if not (d.turned and fit is not None and n == fit.describe_turn())]
     # the title's lines (the summary, then each note) above the panels' own two-line titles:
     # the figure grows by a line per note, so that no note runs into a panel's title
-    height = 4.4 + 0.15 * len(notes)
+    base, per_note = 4.4, 0.15  # inches: the figure without notes, and a line of note
+    height = base + per_note * len(notes)
     fig = plt.figure(figsize=(3.4 * n_panels, height))
     lines = [(t, None) for t in regions.readout] + [(text, rgb) for text, rgb in regions.legend[:shown]]
-    top = 1 - (0.14 * 4.4 + 0.15 * len(notes)) / height
-    fig.subplots_adjust(left=0, right=1, top=top, bottom=(0.13 + 0.03 * len(lines)) * 4.4 / height, wspace=0.02)
+    top = 1 - (0.14 * base + per_note * len(notes)) / height
+    fig.subplots_adjust(left=0, right=1, top=top, bottom=(0.13 + 0.03 * len(lines)) * base / height, wspace=0.02)
     axes = []
     for i, (pane, side) in enumerate(zip(panes, (source_azim, source_azim, target_azim))):
         axes.append(fig.add_subplot(1, n_panels, i + 1, projection="3d"))
@@ -471,7 +472,7 @@ def plot_diagnosis(
     fig.colorbar(sm, ax=axes[0], orientation="horizontal", fraction=0.05, pad=0.0, shrink=0.8, label="score")
     for i, (text, rgb) in enumerate(reversed(lines)):
         colour = "0.1" if rgb is None else hex_colour(rgb)
-        y = i * 0.03 * 4.4 / height
+        y = i * 0.03 * base / height
         fig.text(0.01, y, plain(("■ " if rgb is not None else "") + text), fontsize=7, color=colour)
     if t_true is not None:
         err, idx = truth_errors(d, t_true, mask) if curve is None else (curve.errors, curve.vertices)
