@@ -333,8 +333,7 @@ def _canvas_only(shot):
     column) the one with fewer pixels of the canvas's background goes: a framed shape leaves the
     canvas's edges background, and the page beside it (white in JupyterLab, a grey border in
     Notebook 7) is not."""
-    background = np.median(np.array([shot[5, 5], shot[5, -6], shot[-6, 5], shot[-6, -6]]), axis=0)
-    canvas = np.abs(shot - background).sum(axis=2) <= 30
+    canvas = ~_shape_mask(shot)
     for axis, size in ((0, CANVAS[1]), (1, CANVAS[0])):
         while shot.shape[axis] > size:
             first, last = canvas.take(0, axis=axis).mean(), canvas.take(-1, axis=axis).mean()
