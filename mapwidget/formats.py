@@ -7,6 +7,7 @@ name the file and line); PLY, STL and the rest go through trimesh with
 
 from __future__ import annotations
 
+import io
 import os
 import warnings
 from pathlib import Path
@@ -54,15 +55,13 @@ def _content_lines(path):
     """(line_number, text) for each line that is not blank or a comment."""
     try:
         with open(path, encoding="utf-8", errors="replace") as fh:
-            raw = fh.readlines()
+            raw = fh.read()
     except OSError as exc:
         raise OSError(f"cannot read {path}: {exc.strerror or exc}") from exc
-    out = []
-    for no, text in enumerate(raw, start=1):
-        text = text.split("#", 1)[0].strip()
-        if text:
-            out.append((no, text))
-    return out
+    lines = raw.split("\n")  # as readlines() splits text mode's lines (splitlines() would split at more)
+    if "#" in raw:
+        lines = [text.split("#", 1)[0] for text in lines]
+    return [(no, text) for no, text in enumerate(map(str.strip, lines), start=1) if text]
 
 
 def _fan(polys):
@@ -86,6 +85,40 @@ def _refuse_non_finite(path, verts, lines):
         i = int(bad[0])
         no, text = lines[i]
         raise _fail(path, no, f"vertex {i} has NaN or infinite coordinates ({text[:60]!r}); repair them first")
+
+
+def _regular_table(texts, dtype=np.float64):
+    """The lines of numbers as one ``(n_lines, n_columns)`` array, read by numpy's parser in one
+    go; None when they are not a table of that type (a line with more or fewer columns, a word),
+    and the caller's loop over lines then reads them or names the first bad one. A loop over
+    the lines of a 50k-line file in Python took several times longer than the parse."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # numpy's "empty input" and the like: the loop says it better
+            return np.loadtxt(io.StringIO("\n".join(texts)), dtype=dtype, ndmin=2)
+    except ValueError:
+        return None
+
+
+def _regular_off_body(body, nv, nf):
+    """``(vertices, triangles)`` of an OFF body read in one go by numpy's parser, when every
+    vertex line holds the same count (three or more) of numbers and every face line is
+    ``3 i j k`` (and the same count of integers after it) with indices in range; None
+    otherwise, and the line-by-line reader then reads the polygons or names the first bad
+    line. Most files are regular, and the loop over lines made reading a 50k-vertex mesh
+    several times slower."""
+    if nv == 0 or nf == 0:
+        return None
+    verts = _regular_table(text for _, text in body[:nv])
+    faces = _regular_table((text for _, text in body[nv : nv + nf]), dtype=np.int64)
+    if verts is None or faces is None:
+        return None
+    if verts.shape != (nv, verts.shape[1]) or verts.shape[1] < 3 or faces.shape[0] != nf or faces.shape[1] < 4:
+        return None
+    tris = faces[:, 1:4]
+    if not (faces[:, 0] == 3).all() or tris.min() < 0 or tris.max() >= nv:
+        return None
+    return np.ascontiguousarray(verts[:, :3]), np.ascontiguousarray(tris)
 
 
 def _read_off(path):
@@ -118,6 +151,10 @@ def _read_off(path):
             f"truncated: the header promises {nv} vertices and {nf} faces, but the file "
             f"ends after {have_v} vertices and {max(0, len(body) - nv)} faces",
         )
+    regular = _regular_off_body(body, nv, nf)
+    if regular is not None:
+        _refuse_non_finite(path, regular[0], body)
+        return regular
     verts = np.empty((nv, 3))
     for i in range(nv):
         no, text = body[i]
@@ -519,6 +556,11 @@ def _read_map_text(path, column):
                 MapWarning,
                 stacklevel=3,
             )
+    table = _regular_table(text.replace(",", " ") for _, text in lines)
+    if table is not None and table.shape[1] > column:
+        values = table[:, column]
+        if np.isfinite(values).all() and (values == np.trunc(values)).all():
+            return values.astype(np.int64)
     values = np.empty(len(lines), dtype=np.int64)
     for i, (no, text) in enumerate(lines):
         parts = text.replace(",", " ").split()
@@ -553,12 +595,16 @@ def load_vts(path: str | os.PathLike) -> np.ndarray:
     lines = _content_lines(path)
     if not lines:
         raise _fail(path, None, "the .vts file is empty")
-    out = np.empty(len(lines), dtype=np.int64)
-    for i, (no, text) in enumerate(lines):
-        try:
-            out[i] = int(text.split()[0])
-        except ValueError:
-            raise _fail(path, no, f"{text[:30]!r} is not a vertex index") from None
+    table = _regular_table((text for _, text in lines), dtype=np.int64)
+    if table is not None:
+        out = np.ascontiguousarray(table[:, 0])
+    else:
+        out = np.empty(len(lines), dtype=np.int64)
+        for i, (no, text) in enumerate(lines):
+            try:
+                out[i] = int(text.split()[0])
+            except ValueError:
+                raise _fail(path, no, f"{text[:30]!r} is not a vertex index") from None
     if out.min() < 1:
         raise _fail(path, None, f"contains index {out.min()}, but .vts files are 1-based")
     return out

@@ -40,6 +40,44 @@ def test_off_obj_ply_keep_vertex_order(tmp_path, mesh):
         assert s.name == "m"
 
 
+def test_an_off_file_reads_the_same_in_one_go_and_line_by_line(tmp_path, mesh, monkeypatch):
+    """A regular OFF body is read by numpy in one go; any other falls back to the reader's loop.
+    Both give the same shape, bit for bit, comments, colours and a quad included."""
+    from mapwidget import formats
+
+    regular = tmp_path / "regular.off"
+    write_off(regular, mesh.vertices, mesh.faces)
+    # colours after each vertex and face, a comment and a blank line: still regular
+    text = regular.read_text().splitlines()
+    nv = mesh.n_vertices
+    coloured = ["COFF", "# a comment", text[1], ""]
+    coloured += [f"{line} 0.5 0.5 0.5 1" for line in text[2 : 2 + nv]]
+    coloured += [f"{line} 255 0 0" for line in text[2 + nv :]]
+    (tmp_path / "coloured.off").write_text("\n".join(coloured) + "\n")
+    # a quad in place of the first triangle: the loop fans it
+    a, d = mesh.faces[0], mesh.faces[1][0]
+    quad = text[: 2 + nv] + [f"4 {a[0]} {a[1]} {a[2]} {d}"] + text[3 + nv :]
+    (tmp_path / "quad.off").write_text("\n".join(quad) + "\n")
+
+    read = {}
+    for name in ("regular", "coloured", "quad"):
+        path = tmp_path / f"{name}.off"
+        fast = formats._read_off(path)
+        read[name] = fast
+        with monkeypatch.context() as m:
+            m.setattr(formats, "_regular_off_body", lambda *args: None)
+            looped = formats._read_off(path)
+        np.testing.assert_array_equal(fast[0], looped[0], err_msg=name)
+        assert fast[0].dtype == looped[0].dtype == np.float64
+        faces = fast[1] if isinstance(fast[1], np.ndarray) else formats._fan(fast[1])[0]
+        np.testing.assert_array_equal(faces, formats._fan(looped[1])[0], err_msg=name)
+    # the regular files went through numpy, the quad through the loop
+    assert isinstance(read["regular"][1], np.ndarray) and isinstance(read["coloured"][1], np.ndarray)
+    assert isinstance(read["quad"][1], list) and [len(p) for p in read["quad"][1]].count(4) == 1
+    np.testing.assert_array_equal(read["regular"][0], mesh.vertices)
+    np.testing.assert_array_equal(read["regular"][1], mesh.faces)
+
+
 def test_as_shape_accepts_paths(tmp_path, mesh):
     write_off(tmp_path / "m.off", mesh.vertices, mesh.faces)
     assert mw.as_shape(str(tmp_path / "m.off")).n_vertices == mesh.n_vertices
