@@ -1,5 +1,6 @@
 """Shared test helpers (a module, not conftest: notebooks/ has a conftest too)."""
 
+import functools
 import os
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -449,22 +450,33 @@ class SharedMap(NamedTuple):
 Z_UP, Y_UP = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
 
 
-def shared_maps(data: Path, *, mirrored: bool = False):
+@functools.cache
+def shared_maps(data: Path, *, mirrored: bool = False) -> tuple[SharedMap, ...]:
     """The shared real maps (TOSCA WKS, BIM, BCICP, camel, the Sumner poses' identities), or with
     ``mirrored=True`` the left-right mirrored truth of each TOSCA pair with a map (a shape's
     ``.vts`` composed with the other's ``.sym.vts``: left goes to right).
+
+    Read once per process, and each mesh once for both (:func:`_shared_shape`): the
+    parametrizations that name them run in every pytest-xdist worker's collection, and the
+    modules' fixtures take the same maps.
     """
+    return tuple(_walk_shared_maps(data, mirrored))
+
+
+@functools.cache
+def _shared_shape(path: str):
+    import mapwidget as mw
+
+    return mw.load_shape(path)
+
+
+def _walk_shared_maps(data, mirrored):
     import glob
     import warnings
 
     import mapwidget as mw
 
-    shapes: dict = {}
-
-    def shape(path):
-        if path not in shapes:
-            shapes[path] = mw.load_shape(path)
-        return shapes[path]
+    shape = _shared_shape
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the maps' own warnings (repeated .vts rows, ties) are not the subject
