@@ -24,24 +24,15 @@ def test_binder_environment_runs_the_quickstart(tmp_path):
     venv = tmp_path / "binder-venv"
     python, env = fresh_venv(venv, drop=("MAPWIDGET_DATA",))
     # repo2docker installs requirements.txt with pip; uv (a test dependency) installs the
-    # same packages in seconds. postBuild runs as written, with its own pip.
+    # same packages in seconds, and with them the package's own dependencies as pyproject.toml
+    # declares them (the main install resolves the same list), so that postBuild, which runs
+    # as written with its own pip, has only the package itself to build and install: pip
+    # resolving, downloading and compiling numpy, SciPy, matplotlib and the rest made postBuild
+    # take 39 s here, against 6 s with them in place. (That a plain install gives the command
+    # line with figures is tests/test_wheel.py's.)
     requirements = ROOT / "binder" / "requirements.txt"
-    run_checked(
-        [
-            sys.executable,
-            "-m",
-            "uv",
-            "pip",
-            "install",
-            "-q",
-            "--compile-bytecode",
-            "--python",
-            python,
-            "-r",
-            requirements,
-        ],
-        env=env,
-    )
+    uv = [sys.executable, "-m", "uv", "pip", "install", "-q", "--python", python]
+    run_checked([*uv, "-r", requirements, "-r", ROOT / "pyproject.toml"], env=env)
     run_checked(["bash", ROOT / "binder" / "postBuild"], cwd=ROOT, env=env)
     # the package was installed into the venv, not taken from this checkout
     where = run_checked([python, "-c", "import mapwidget, sys; print(mapwidget.__file__)"], cwd=tmp_path, env=env)
@@ -51,8 +42,3 @@ def test_binder_environment_runs_the_quickstart(tmp_path):
     )
     # the inspector's output carries its picture beside the widget view, next to the static figure
     assert "errors=0 widgets=1 images=2" in report, report
-    # a plain install (postBuild is `pip install .`) gives the command line with figures
-    run_checked(
-        [venv / "bin" / "mapwidget", "demo", "--output", tmp_path / "demo.png", "--quiet"], cwd=tmp_path, env=env
-    )
-    assert (tmp_path / "demo.png").stat().st_size > 10_000

@@ -40,8 +40,10 @@ def test_engine_passes_its_tests_with_the_lowest_dependencies(tmp_path):
     # versions; here they would repeat the longest solves for what the small cases already show
     py, env = fresh_venv(tmp_path / "lowest", drop=("MAPWIDGET_DATA", "MAPWIDGET_REQUIRE_DATA"))
     pins = lowest_versions()
-    # uv (a test dependency) installs what pip would, in seconds
-    install = [sys.executable, "-m", "uv", "pip", "install", "-q", "--compile-bytecode", "--python", str(py)]
+    # uv (a test dependency) installs what pip would, in seconds. No --compile-bytecode: this
+    # venv runs one pytest session, which compiles what it imports (compiling every installed
+    # module took 16 s of CPU more to install, and saved the session 4.5 s)
+    install = [sys.executable, "-m", "uv", "pip", "install", "-q", "--python", str(py)]
     run_checked([*install, *pins, "pytest"], env=env)
     # the package itself must accept them (no upgrade happens: --no-deps would hide a conflict)
     run_checked([*install, str(ROOT)], env=env)
