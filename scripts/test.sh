@@ -23,8 +23,10 @@ fi
 # --compile-bytecode as pip does: where PYTHONDONTWRITEBYTECODE is set (this
 # machine), a venv without .pyc files compiles every import in every process
 # again, which made the browser tests a fifth slower.
-python -m pip install -q "uv>=0.5"
-python -m uv pip install -q --compile-bytecode --python "$(command -v python)" -e ".[test]"
+# --excludes: scripts/test-excludes.txt says what it leaves out and why (uv 0.13 has it).
+python -m pip install -q "uv>=0.13"
+python -m uv pip install -q --compile-bytecode --excludes scripts/test-excludes.txt \
+    --python "$(command -v python)" -e ".[test]"
 threads() { OPENBLAS_NUM_THREADS=$1 OMP_NUM_THREADS=$1 MKL_NUM_THREADS=$1 "${@:2}"; }
 if [ "$#" -gt 0 ]; then
     python -m pytest "$@"
