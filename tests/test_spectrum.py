@@ -204,7 +204,9 @@ def test_progress_bar_ends_full(monkeypatch):
         return bars[-1]
 
     monkeypatch.setattr(spectrum, "progress_bar", recording_bar)
-    shape = datasets.icosphere(5)  # 10,242 vertices, three bands and their inertia counts
+    # 2,562 vertices: slicing in bands of BAND_SIZE, each with its inertia counts (the size of
+    # the mesh does not change how many bands 150 pairs take)
+    shape = datasets.icosphere(4)
     basis = mw.laplace_basis(shape, 150, cache=False, solver="slicing")
     assert basis.solver == "slicing"
     assert [(b.n, b.total) for b in bars] == [(152, 152)]
