@@ -18,37 +18,36 @@ os.environ["MAPWIDGET_CACHE"] = tempfile.mkdtemp(prefix="mapwidget-test-cache-")
 #: rule: a long group handed out last keeps one worker busy while the others sit idle).
 #: scripts/test.sh passes ``--no-loadscope-reorder``, so the groups go to the workers in
 #: collection order, and these come first; the rest follow in file order (each under 20 s).
-#: Seconds of one run on two workers (``--durations=0``, 18:28 in all, before the tutorials
-#: shared one server per front end, which took some 50 s off each tutorial group and 40-60 s
-#: off each unrun-notebook group; the figures in brackets are after): the tutorials in the
-#: browser 320 and 288 [about 240 and 230], the widget tests 144 and 125, the lowest
-#: dependencies 116, the tutorials without data 110, Binder 82, the answers 95 [75], the docs
-#: 75, the unrun notebooks 124 and 95 [about 60 and 45], pair views 46, the wheel 39, the live
-#: view 39 and 37, the command line 33, marimo 33, the real pairs 31, the html renderer 25,
-#: trust 25, the solvers 23, evaluation 21.
+#: Seconds of one run from a clean clone on three workers (`pytest tests` 12:28 in all): the
+#: tutorials in the browser 356 and 321, the widget tests 205 and 159, the lowest dependencies
+#: 112, the tutorials without data 97, the answers 93, the docs 73, the unrun notebooks in
+#: Notebook 7 73, Binder 61, the wheel 56, the command line 55, pair views 52, evaluation 47,
+#: the real pairs 36, the solvers 32, marimo 30, the html renderer 27, the house rules 26, the
+#: unrun notebooks in JupyterLab 26, the inspector 25, the live view 25 and 24.
 LONGEST_FIRST = (
-    "tests/test_browser_notebooks.py:lab",
     "tests/test_browser_notebooks.py:notebook",
+    "tests/test_browser_notebooks.py:lab",
     "tests/test_browser.py:lab",
     "tests/test_browser.py:notebook",
     "tests/test_lower_bounds.py",
     "tests/test_notebooks.py",
-    "tests/test_binder.py",
     "tests/test_answers.py",
     "tests/test_docs.py",
     "tests/test_browser_static.py:notebook",
-    "tests/test_pair_views.py",
-    "tests/test_browser_static.py:lab",
+    "tests/test_binder.py",
     "tests/test_wheel.py",
-    "tests/test_browser_live.py:lab",
-    "tests/test_browser_live.py:notebook",
     "tests/test_cli.py",
-    "tests/test_browser_marimo.py",
-    "tests/test_real_world.py",
-    "tests/test_browser_renderer.py",
-    "tests/test_trust.py",
-    "tests/test_solvers.py",
+    "tests/test_pair_views.py",
     "tests/test_evaluation.py",
+    "tests/test_real_world.py",
+    "tests/test_solvers.py",
+    "tests/test_browser_marimo.py",
+    "tests/test_browser_renderer.py",
+    "tests/test_house.py",
+    "tests/test_browser_static.py:lab",
+    "tests/test_inspector.py",
+    "tests/test_browser_live.py:notebook",
+    "tests/test_browser_live.py:lab",
 )
 
 
