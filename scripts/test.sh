@@ -20,13 +20,14 @@ if [ -n "$missing" ]; then
 fi
 # uv installs the same packages as pip (both take the newest that fit) in 20 s
 # rather than the 77 s pip takes for JupyterLab and the rest; it comes from PyPI.
-# --compile-bytecode as pip does: where PYTHONDONTWRITEBYTECODE is set (this
-# machine), a venv without .pyc files compiles every import in every process
-# again, which made the browser tests a fifth slower.
+# Python keeps the bytecode it compiles (where PYTHONDONTWRITEBYTECODE is set, as on
+# this machine, every process compiled every module it imported from this checkout
+# again): each module is compiled by the first process that imports it, rather than
+# all ~200 packages up front (--compile-bytecode took the install from 3 s to 31 s).
+unset PYTHONDONTWRITEBYTECODE
 # --excludes: scripts/test-excludes.txt says what it leaves out and why (uv 0.13 has it).
 python -m pip install -q "uv>=0.13"
-python -m uv pip install -q --compile-bytecode --excludes scripts/test-excludes.txt \
-    --python "$(command -v python)" -e ".[test]"
+python -m uv pip install -q --excludes scripts/test-excludes.txt --python "$(command -v python)" -e ".[test]"
 threads() { OPENBLAS_NUM_THREADS=$1 OMP_NUM_THREADS=$1 MKL_NUM_THREADS=$1 "${@:2}"; }
 if [ "$#" -gt 0 ]; then
     python -m pytest "$@"
