@@ -113,7 +113,7 @@ def _regular_off_body(body, nv, nf):
     faces = _regular_table((text for _, text in body[nv : nv + nf]), dtype=np.int64)
     if verts is None or faces is None:
         return None
-    if verts.shape != (nv, verts.shape[1]) or verts.shape[1] < 3 or faces.shape[0] != nf or faces.shape[1] < 4:
+    if verts.shape[0] != nv or verts.shape[1] < 3 or faces.shape[0] != nf or faces.shape[1] < 4:
         return None
     tris = faces[:, 1:4]
     if not (faces[:, 0] == 3).all() or tris.min() < 0 or tris.max() >= nv:
