@@ -99,6 +99,20 @@ def fresh_venv(path, drop=()):
     return bindir / "python", env
 
 
+def uv_install(python, *requirements, env):
+    """Install ``requirements`` (uv pip's arguments) into the venv of ``python`` with uv, a test
+    dependency, which installs what pip would, in seconds.
+
+    No ``--compile-bytecode``: these venvs run a few processes, which compile what they import
+    (compiling every installed module cost the lowest-dependency test 16 s of CPU more to
+    install, and saved its session 4.5 s)."""
+    import sys
+
+    return run_checked(
+        [sys.executable, "-m", "uv", "pip", "install", "-q", "--python", str(python), *requirements], env=env
+    )
+
+
 def run_cli(*args, cwd=None, **kwargs):
     """``python -m mapwidget ARGS`` in a subprocess; the CompletedProcess, output as text."""
     import subprocess

@@ -1,10 +1,9 @@
 """binder/ works: its requirements install in a fresh virtual environment, its
 postBuild installs the package, and the quickstart runs there without the real data."""
 
-import sys
 from pathlib import Path
 
-from helpers import fresh_venv, run_checked
+from helpers import fresh_venv, run_checked, uv_install
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -23,16 +22,14 @@ print(f"errors={len(errors)} widgets={len(widgets)} images={len(images)}")
 def test_binder_environment_runs_the_quickstart(tmp_path):
     venv = tmp_path / "binder-venv"
     python, env = fresh_venv(venv, drop=("MAPWIDGET_DATA",))
-    # repo2docker installs requirements.txt with pip; uv (a test dependency) installs the
-    # same packages in seconds, and with them the package's own dependencies as pyproject.toml
+    # repo2docker installs requirements.txt with pip; uv installs the same packages in
+    # seconds, and with them the package's own dependencies as pyproject.toml
     # declares them (the main install resolves the same list), so that postBuild, which runs
     # as written with its own pip, has only the package itself to build and install: pip
     # resolving, downloading and compiling numpy, SciPy, matplotlib and the rest made postBuild
     # take 39 s here, against 6 s with them in place. (That a plain install gives the command
     # line with figures is tests/test_wheel.py's.)
-    requirements = ROOT / "binder" / "requirements.txt"
-    uv = [sys.executable, "-m", "uv", "pip", "install", "-q", "--python", python]
-    run_checked([*uv, "-r", requirements, "-r", ROOT / "pyproject.toml"], env=env)
+    uv_install(python, "-r", ROOT / "binder" / "requirements.txt", "-r", ROOT / "pyproject.toml", env=env)
     run_checked(["bash", ROOT / "binder" / "postBuild"], cwd=ROOT, env=env)
     # the package was installed into the venv, not taken from this checkout
     where = run_checked([python, "-c", "import mapwidget, sys; print(mapwidget.__file__)"], cwd=tmp_path, env=env)

@@ -2,7 +2,6 @@
 dependencies (numpy, scipy, trimesh, qdldl, the widget layer's and the rest) install together
 in a fresh virtual environment, and the engine tests on synthetic shapes pass there."""
 
-import sys
 from pathlib import Path
 
 try:
@@ -10,7 +9,7 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-from helpers import fresh_venv, run_checked
+from helpers import fresh_venv, run_checked, uv_install
 
 ROOT = Path(__file__).resolve().parent.parent
 ENGINE_TESTS = [
@@ -40,13 +39,9 @@ def test_engine_passes_its_tests_with_the_lowest_dependencies(tmp_path):
     # versions; here they would repeat the longest solves for what the small cases already show
     py, env = fresh_venv(tmp_path / "lowest", drop=("MAPWIDGET_DATA", "MAPWIDGET_REQUIRE_DATA"))
     pins = lowest_versions()
-    # uv (a test dependency) installs what pip would, in seconds. No --compile-bytecode: this
-    # venv runs one pytest session, which compiles what it imports (compiling every installed
-    # module took 16 s of CPU more to install, and saved the session 4.5 s)
-    install = [sys.executable, "-m", "uv", "pip", "install", "-q", "--python", str(py)]
-    run_checked([*install, *pins, "pytest"], env=env)
+    uv_install(py, *pins, "pytest", env=env)
     # the package itself must accept them (no upgrade happens: --no-deps would hide a conflict)
-    run_checked([*install, str(ROOT)], env=env)
+    uv_install(py, ROOT, env=env)
     versions = run_checked(
         [py, "-c", "import numpy, scipy, trimesh; print(numpy.__version__, scipy.__version__, trimesh.__version__)"],
         env=env,

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import fresh_venv, run_checked
+from helpers import fresh_venv, run_checked, uv_install
 
 ROOT = Path(__file__).resolve().parent.parent
 DIST_NAME = "mapwidget_shapes"  # the distribution "mapwidget-shapes", normalised as in file names
@@ -63,9 +63,7 @@ def test_the_installed_wheel_draws_the_demo_and_runs_the_readme_example(dist, tm
     wheel, _ = dist
     venv = tmp_path / "user"
     python, env = fresh_venv(venv, drop=("MAPWIDGET_DATA", "MAPWIDGET_REQUIRE_DATA"))
-    # no --compile-bytecode: two processes run here, and compiling every installed module
-    # costs more than compiling what they import
-    run_checked([sys.executable, "-m", "uv", "pip", "install", "-q", "--python", python, wheel], env=env)
+    uv_install(python, wheel, env=env)
     work = tmp_path / "elsewhere"  # outside the source tree: nothing can be imported from the checkout
     work.mkdir()
     where = run_checked([python, "-c", "import mapwidget; print(mapwidget.__file__)"], cwd=work, env=env)
